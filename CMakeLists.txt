@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(flowarrest VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# Binaries find the project's shared libraries without LD_LIBRARY_PATH.
+set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
+
+option(FLOWARREST_WERROR "Treat warnings as errors (CI)" OFF)
+option(FLOWARREST_NATIVE "Optimise for the build machine (-march=native)" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+# One place for warnings; every project target links it.
+add_library(flowarrest_warnings INTERFACE)
+target_compile_options(flowarrest_warnings INTERFACE
+    -Wall -Wextra -Wshadow -Wconversion -Wsign-conversion -Wdouble-promotion
+    $<$<BOOL:${FLOWARREST_WERROR}>:-Werror>)
+
+# Release flags: no -ffast-math, so results stay IEEE and bit-reproducible.
+add_library(flowarrest_optimise INTERFACE)
+target_compile_options(flowarrest_optimise INTERFACE
+    $<$<CONFIG:Release>:-O3>
+    $<$<AND:$<CONFIG:Release>,$<BOOL:${FLOWARREST_NATIVE}>>:-march=native>)
+
+configure_file(sim/version.hpp.in ${CMAKE_BINARY_DIR}/generated/sim/version.hpp @ONLY)
+
+add_subdirectory(sim)
+add_subdirectory(bench)
+
+include(CTest)
+if(BUILD_TESTING)
+    find_package(GTest REQUIRED)
+    add_subdirectory(tests)
+endif()

@@ -1,0 +1,3 @@
+add_executable(bench_core bench_core.cpp)
+target_link_libraries(bench_core PRIVATE flowarrest::sim OpenMP::OpenMP_CXX flowarrest_warnings
+    flowarrest_optimise)

@@ -1,0 +1,131 @@
+// bench_core: throughput of the DEM core on the standard scene of issue 2, chosen to compare
+// like for like with LAMMPS GRANULAR (pair gran/hooke/history, fix nve/sphere,
+// fix deform xy erate remap v). Prints one TSV row (with a header) per run; timings of the
+// force loop, neighbor builds and integration go to stderr.
+//
+//   bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] [--seed SEED]
+#include "sim/cell_driver.hpp"
+#include "sim/observables.hpp"
+#include "sim/preparation.hpp"
+#include "sim/simulation.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+
+using namespace flowarrest::sim;
+
+namespace {
+
+struct Options {
+    long n = 10000;
+    double mu_s = 0.5;
+    int threads = 1;
+    long steps = -1; // -1: 5000 for N >= 10000, 20000 below
+    int repeat = 1;
+    unsigned long seed = 1;
+};
+
+[[noreturn]] void usage_error(const std::string& message) {
+    std::fprintf(stderr, "bench_core: error: %s\n", message.c_str());
+    std::exit(2);
+}
+
+Options parse(int argc, char** argv) {
+    Options o;
+    for (int k = 1; k < argc; ++k) {
+        const std::string arg = argv[k];
+        auto value = [&]() -> std::string {
+            if (k + 1 >= argc) usage_error(arg + " needs a value");
+            return argv[++k];
+        };
+        try {
+            if (arg == "--n") o.n = std::stol(value());
+            else if (arg == "--mu-s") o.mu_s = std::stod(value());
+            else if (arg == "--threads") o.threads = std::stoi(value());
+            else if (arg == "--steps") o.steps = std::stol(value());
+            else if (arg == "--repeat") o.repeat = std::stoi(value());
+            else if (arg == "--seed") o.seed = std::stoul(value());
+            else if (arg == "--help") {
+                std::puts("bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] "
+                          "[--seed SEED]");
+                std::exit(0);
+            } else usage_error("unknown option " + arg);
+        } catch (const std::logic_error&) {
+            usage_error("bad value for " + arg);
+        }
+    }
+    if (o.n <= 0) usage_error("--n must be > 0");
+    if (o.threads <= 0) usage_error("--threads must be > 0");
+    if (o.repeat <= 0) usage_error("--repeat must be > 0");
+    if (o.steps < 0) o.steps = o.n >= 10000 ? 5000 : 20000;
+    return o;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const Options o = parse(argc, argv);
+    omp_set_num_threads(o.threads);
+
+    std::puts("N\tmu_s\tthreads\tsteps\tseconds\tparticle_steps_per_s\tneighbor_rebuilds\t"
+              "contacts_per_particle");
+    for (int rep = 0; rep < o.repeat; ++rep) {
+        Particles particles = make_polydisperse({o.n, 0.1, 1.0}, o.seed);
+        const double phi_insert = 0.10, phi_dense = 0.600;
+        const Cell cell = Cell::cube(cube_edge_for_packing_fraction(particles, phi_insert));
+        random_insertion(particles, cell, o.seed + 1);
+
+        SimulationParams params;
+        params.contact.k_n = 1.0;
+        params.contact.k_t = 2.0 / 7.0;
+        params.contact.gamma_n = 0.5;
+        params.contact.gamma_t = 0.25;
+        params.contact.mu_s = 0.0; // frictionless preparation
+        params.dt = 0.02;
+        params.skin = 0.2;
+
+        // Affine compression phi 0.10 -> 0.600 in 10000 steps: ln(V0/V1) = 3 rate T.
+        const long compress_steps = 10000;
+        const double rate = std::log(phi_dense / phi_insert) / (3.0 * compress_steps * params.dt);
+        Simulation sim(std::move(particles), cell, params,
+                       std::make_unique<PrescribedDeformation>(
+                           PrescribedDeformation::isotropic(-rate)));
+        sim.run(compress_steps);
+        sim.set_driver(std::make_unique<PrescribedDeformation>(PrescribedDeformation::none()));
+        sim.set_drag(0.05);
+        sim.run(2000);
+        sim.set_drag(0.0);
+
+        ContactParams sheared = params.contact;
+        sheared.mu_s = o.mu_s;
+        sim.set_contact_params(sheared);
+        sim.set_driver(std::make_unique<PrescribedDeformation>(
+            PrescribedDeformation::simple_shear_xy(1e-3)));
+        sim.run(1000);
+
+        const long rebuilds_before = sim.neighbor_rebuilds();
+        const StepTimings before = sim.timings();
+        const double t0 = omp_get_wtime();
+        sim.run(o.steps);
+        const double seconds = omp_get_wtime() - t0;
+        const StepTimings after = sim.timings();
+
+        const double throughput = static_cast<double>(o.n) * static_cast<double>(o.steps) / seconds;
+        const double z = coordination_number(sim.force_sums().contacts, sim.particles().size());
+        std::printf("%ld\t%.17g\t%d\t%ld\t%.6f\t%.6e\t%ld\t%.4f\n", o.n, o.mu_s, o.threads,
+                    o.steps, seconds, throughput, sim.neighbor_rebuilds() - rebuilds_before, z);
+        std::fflush(stdout);
+        std::fprintf(stderr,
+                     "bench_core: phi %.4f; seconds in forces %.3f, neighbors %.3f, "
+                     "integration %.3f\n",
+                     packing_fraction(sim.particles(), sim.cell()), after.forces - before.forces,
+                     after.neighbors - before.neighbors, after.integration - before.integration);
+    }
+    return 0;
+}

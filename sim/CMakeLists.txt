@@ -1,0 +1,20 @@
+add_library(flowarrest_sim SHARED
+    cell.cpp
+    cell_driver.cpp
+    contact_model.cpp
+    particles.cpp
+    neighbor_list.cpp
+    forces.cpp
+    integrator.cpp
+    observables.cpp
+    preparation.cpp
+    simulation.cpp
+)
+add_library(flowarrest::sim ALIAS flowarrest_sim)
+target_include_directories(flowarrest_sim PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
+# Eigen types appear in the public headers.
+target_link_libraries(flowarrest_sim
+    PUBLIC Eigen3::Eigen
+    PRIVATE OpenMP::OpenMP_CXX flowarrest_warnings flowarrest_optimise)

@@ -1,0 +1,36 @@
+#pragma once
+// Typed errors thrown by the libraries. They carry a complete one-line message naming the
+// parameter, file, step or particle at fault; the libraries never print or exit.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace flowarrest {
+
+// Invalid user input: a parameter out of range, an inconsistent configuration.
+struct ConfigError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// A run that blew up or a computation that produced a non-finite value.
+struct NumericalError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// A file that cannot be read, parsed or written.
+struct IoError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Throws ConfigError with all problems joined by "; " when the list is not empty.
+inline void throw_if_invalid(const std::vector<std::string>& problems) {
+    if (problems.empty()) return;
+    std::string message;
+    for (const auto& p : problems) {
+        if (!message.empty()) message += "; ";
+        message += p;
+    }
+    throw ConfigError(message);
+}
+
+} // namespace flowarrest

@@ -1,0 +1,171 @@
+#include "sim/forces.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace flowarrest::sim {
+
+namespace {
+
+// Rows per reduction block: fixed, so that sums do not depend on the thread count.
+constexpr std::size_t kRowBlock = 64;
+
+template <bool kFriction>
+void pair_forces_for_rows(const ContactParams& params, const Mat3& L, const ImageShifts& shifts,
+                          const PairList& pairs, std::vector<TangentialSpring>& springs, double dt,
+                          const Particles& pt, ForceScratch& scratch, std::size_t row_begin,
+                          std::size_t row_end, ForceSums& sums) {
+    for (std::size_t i = row_begin; i < row_end; ++i) {
+        const Vec3 x_i = pt.x[i];
+        const Vec3 u_i = pt.u[i];
+        const double r_i = pt.radius[i];
+        const double m_i = pt.mass[i];
+        const auto p_end = static_cast<std::size_t>(pairs.row_start[i + 1]);
+        for (auto p = static_cast<std::size_t>(pairs.row_start[i]); p < p_end; ++p) {
+            const auto j = static_cast<std::size_t>(pairs.j[p]);
+            const Vec3 r_ij = x_i - pt.x[j] - shifts.shift[pairs.image[p]];
+            const double r_sq = r_ij.squaredNorm();
+            const double radius_sum = r_i + pt.radius[j];
+            if (r_sq >= radius_sum * radius_sum) {
+                scratch.pair_force[p].setZero();
+                if constexpr (kFriction) {
+                    springs[p].xi.setZero(); // contact lost: erase history
+                    scratch.pair_torque_i[p].setZero();
+                    scratch.pair_torque_j[p].setZero();
+                }
+                continue;
+            }
+            ContactGeometry g;
+            g.r = std::sqrt(r_sq);
+            g.n = r_ij / g.r;
+            g.delta = radius_sum - g.r;
+            g.v_ij = u_i - pt.u[j] + L * r_ij;
+            g.m_eff = m_i * pt.mass[j] / (m_i + pt.mass[j]);
+            Vec3 force;
+            double energy = 0.5 * params.k_n * g.delta * g.delta;
+            if constexpr (kFriction) {
+                g.omega_i = pt.omega[i];
+                g.omega_j = pt.omega[j];
+                g.radius_i = r_i;
+                g.radius_j = pt.radius[j];
+                const ContactForce c = contact_force(params, g, springs[p], dt);
+                force = c.force;
+                scratch.pair_torque_i[p] = -c.arm_i * c.n_cross_ft;
+                scratch.pair_torque_j[p] = -c.arm_j * c.n_cross_ft;
+                sums.sliding += c.sliding ? 1 : 0;
+                energy += 0.5 * params.k_t * springs[p].xi.squaredNorm();
+            } else {
+                force = normal_contact_force(params, g);
+            }
+            scratch.pair_force[p] = force;
+            sums.virial.noalias() += r_ij * force.transpose();
+            sums.potential_energy += energy;
+            ++sums.contacts;
+            const double ratio = g.delta / radius_sum;
+            if (ratio > sums.max_overlap_ratio) {
+                sums.max_overlap_ratio = ratio;
+                sums.max_overlap_i = static_cast<int>(i);
+                sums.max_overlap_j = static_cast<int>(j);
+            }
+        }
+    }
+}
+
+void add_block(ForceSums& total, const ForceSums& block) {
+    total.virial += block.virial;
+    total.potential_energy += block.potential_energy;
+    total.contacts += block.contacts;
+    total.sliding += block.sliding;
+    if (block.max_overlap_ratio > total.max_overlap_ratio) {
+        total.max_overlap_ratio = block.max_overlap_ratio;
+        total.max_overlap_i = block.max_overlap_i;
+        total.max_overlap_j = block.max_overlap_j;
+    }
+}
+
+} // namespace
+
+ForceSums compute_forces(const ContactParams& params, const Cell& cell, const PairList& pairs,
+                         std::vector<TangentialSpring>& springs, double dt, double drag,
+                         Particles& pt, ForceScratch& scratch) {
+    const bool friction = params.frictional();
+    const std::size_t n = pt.size();
+    const std::size_t n_pairs = pairs.size();
+    scratch.pair_force.resize(n_pairs);
+    if (friction) {
+        scratch.pair_torque_i.resize(n_pairs);
+        scratch.pair_torque_j.resize(n_pairs);
+        springs.resize(n_pairs);
+    }
+    const std::size_t block_count = (n + kRowBlock - 1) / kRowBlock;
+    scratch.block_sums.assign(block_count, ForceSums{});
+    const ImageShifts shifts(cell.h());
+    const Mat3& L = cell.velocity_gradient();
+
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+        for (std::int64_t b = 0; b < static_cast<std::int64_t>(block_count); ++b) {
+            const auto begin = static_cast<std::size_t>(b) * kRowBlock;
+            const auto end = std::min(n, begin + kRowBlock);
+            auto& sums = scratch.block_sums[static_cast<std::size_t>(b)];
+            if (friction)
+                pair_forces_for_rows<true>(params, L, shifts, pairs, springs, dt, pt, scratch,
+                                           begin, end, sums);
+            else
+                pair_forces_for_rows<false>(params, L, shifts, pairs, springs, dt, pt, scratch,
+                                            begin, end, sums);
+        }
+        // Gather: each particle sums its own pairs (+F as i, -F as j) in list order.
+#pragma omp for schedule(static)
+        for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
+            Vec3 f = Vec3::Zero();
+            Vec3 t = Vec3::Zero();
+            for (auto p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) {
+                f += scratch.pair_force[static_cast<std::size_t>(p)];
+                if (friction) t += scratch.pair_torque_i[static_cast<std::size_t>(p)];
+            }
+            for (auto q = pairs.col_start[i]; q < pairs.col_start[i + 1]; ++q) {
+                const auto p = static_cast<std::size_t>(pairs.col_pair[static_cast<std::size_t>(q)]);
+                f -= scratch.pair_force[p];
+                if (friction) t += scratch.pair_torque_j[p];
+            }
+            if (drag != 0.0) f -= drag * pt.u[i];
+            pt.force[i] = f;
+            pt.torque[i] = t;
+        }
+    }
+
+    ForceSums total;
+    for (const auto& block : scratch.block_sums) add_block(total, block);
+    return total;
+}
+
+std::vector<TangentialSpring> carry_springs(const PairList& old_pairs,
+                                            const std::vector<TangentialSpring>& old_springs,
+                                            const PairList& new_pairs) {
+    std::vector<TangentialSpring> springs(new_pairs.size());
+    if (old_springs.empty() || old_pairs.particle_count() != new_pairs.particle_count())
+        return springs;
+    const auto n = static_cast<std::int64_t>(new_pairs.particle_count());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        const auto old_begin = static_cast<std::size_t>(old_pairs.row_start[i]);
+        const auto old_end = static_cast<std::size_t>(old_pairs.row_start[i + 1]);
+        for (auto p = static_cast<std::size_t>(new_pairs.row_start[i]);
+             p < static_cast<std::size_t>(new_pairs.row_start[i + 1]); ++p) {
+            for (std::size_t q = old_begin; q < old_end; ++q) {
+                if (old_pairs.j[q] == new_pairs.j[p]) {
+                    springs[p] = old_springs[q];
+                    break;
+                }
+            }
+        }
+    }
+    return springs;
+}
+
+} // namespace flowarrest::sim

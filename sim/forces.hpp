@@ -1,0 +1,48 @@
+#pragma once
+// forces: the one loop that joins pairs, geometry, contact model and history. It returns the
+// contact virial and contact statistics.
+//
+// Determinism: pair forces are computed independently, then each particle gathers its pairs
+// in list order, and sums over pairs are reduced in fixed blocks of rows. The result is
+// therefore bit-identical for any number of OpenMP threads.
+#include "sim/cell.hpp"
+#include "sim/contact_model.hpp"
+#include "sim/neighbor_list.hpp"
+#include "sim/particles.hpp"
+
+#include <vector>
+
+namespace flowarrest::sim {
+
+struct ForceSums {
+    Mat3 virial = Mat3::Zero();  // sum over contacts of r_ij (x) F_ij (F_ij: force on i), unsymmetrised
+    double potential_energy = 0; // sum of k_n delta^2 / 2 + k_t |xi|^2 / 2
+    long contacts = 0;           // pairs with delta > 0
+    long sliding = 0;            // contacts at the Coulomb cap
+    double max_overlap_ratio = 0; // largest delta / (R_i + R_j)
+    int max_overlap_i = -1, max_overlap_j = -1;
+};
+
+// Per-pair results and per-block sums, kept between calls to avoid reallocation.
+struct ForceScratch {
+    std::vector<Vec3> pair_force;
+    std::vector<Vec3> pair_torque_i; // torque on i from this pair
+    std::vector<Vec3> pair_torque_j; // torque on j from this pair
+    std::vector<ForceSums> block_sums;
+};
+
+// Contact forces and torques on every particle from x, u, omega and the cell's L.
+// springs is parallel to pairs (ignored, and may be empty, for a frictionless model) and is
+// advanced by one step of dt. drag adds a viscous force -drag u to every particle
+// (LAMMPS fix viscous), 0 for none.
+ForceSums compute_forces(const ContactParams& params, const Cell& cell, const PairList& pairs,
+                         std::vector<TangentialSpring>& springs, double dt, double drag,
+                         Particles& particles, ForceScratch& scratch);
+
+// Springs for a new pair list, carried over from the old one by the unordered pair (i, j)
+// (as LAMMPS fix NEIGH_HISTORY); new pairs start with a zero spring.
+std::vector<TangentialSpring> carry_springs(const PairList& old_pairs,
+                                            const std::vector<TangentialSpring>& old_springs,
+                                            const PairList& new_pairs);
+
+} // namespace flowarrest::sim

@@ -1,0 +1,176 @@
+#include "sim/neighbor_list.hpp"
+
+#include "sim/errors.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace flowarrest::sim {
+
+std::int64_t PairList::find(std::int32_t i, std::int32_t j_wanted) const {
+    const auto begin = static_cast<std::size_t>(row_start[static_cast<std::size_t>(i)]);
+    const auto end = static_cast<std::size_t>(row_start[static_cast<std::size_t>(i) + 1]);
+    for (std::size_t p = begin; p < end; ++p)
+        if (j[p] == j_wanted) return static_cast<std::int64_t>(p);
+    return -1;
+}
+
+ImageShifts::ImageShifts(const Mat3& h) {
+    for (int c = 0; c < kImageCount; ++c) shift[c] = h * image_of_code(c).cast<double>();
+}
+
+namespace {
+
+// Bins to scan along one axis around bin b: the three neighbours when there are at least
+// three bins (so that they are distinct), otherwise every bin.
+int axis_bins(int b, int n, int out[3]) {
+    if (n >= 3) {
+        out[0] = (b + n - 1) % n;
+        out[1] = b;
+        out[2] = (b + 1) % n;
+        return 3;
+    }
+    for (int k = 0; k < n; ++k) out[k] = k;
+    return n;
+}
+
+} // namespace
+
+void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& radius,
+                         const Cell& cell) {
+    const std::size_t n = s.size();
+    const double max_radius = n ? *std::max_element(radius.begin(), radius.end()) : 0.0;
+    r_list_ = 2.0 * max_radius + skin_;
+
+    const Vec3 widths = cell.perpendicular_widths();
+    if (!(r_list_ < 0.5 * widths.minCoeff())) {
+        std::ostringstream os;
+        os << "cell smaller than the interaction range: smallest perpendicular width "
+           << widths.minCoeff() << " must exceed twice the listing range 2 x " << r_list_;
+        throw ConfigError(os.str());
+    }
+
+    // Bin k spans 1/n_k of scaled axis k; its real thickness w_k / n_k >= r_list, so a
+    // listed pair always sits in the same or adjacent bins.
+    int nb[3];
+    for (int k = 0; k < 3; ++k) nb[k] = std::max(1, static_cast<int>(widths[k] / r_list_));
+    const int bin_count = nb[0] * nb[1] * nb[2];
+
+    bin_of_.resize(n);
+    bin_start_.assign(static_cast<std::size_t>(bin_count) + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        int b[3];
+        for (int k = 0; k < 3; ++k)
+            b[k] = std::min(nb[k] - 1, static_cast<int>(s[i][k] * nb[k]));
+        bin_of_[i] = (b[0] * nb[1] + b[1]) * nb[2] + b[2];
+        ++bin_start_[static_cast<std::size_t>(bin_of_[i]) + 1];
+    }
+    for (int b = 0; b < bin_count; ++b)
+        bin_start_[static_cast<std::size_t>(b) + 1] += bin_start_[static_cast<std::size_t>(b)];
+    bin_members_.resize(n);
+    {
+        std::vector<std::int32_t> fill(bin_start_.begin(), bin_start_.end() - 1);
+        for (std::size_t i = 0; i < n; ++i)
+            bin_members_[static_cast<std::size_t>(fill[static_cast<std::size_t>(bin_of_[i])]++)] =
+                static_cast<std::int32_t>(i);
+    }
+
+    const Mat3& h = cell.h();
+    // Each chunk lists a contiguous range of rows; concatenating the chunks in order gives
+    // the same list for any thread count.
+    const int thread_count = omp_get_max_threads();
+    std::vector<std::vector<std::int32_t>> local_j(static_cast<std::size_t>(thread_count));
+    std::vector<std::vector<std::uint8_t>> local_image(static_cast<std::size_t>(thread_count));
+    pairs_.row_start.assign(n + 1, 0);
+
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int t = 0; t < thread_count; ++t) {
+        const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(thread_count);
+        const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(thread_count);
+        auto& my_j = local_j[static_cast<std::size_t>(t)];
+        auto& my_image = local_image[static_cast<std::size_t>(t)];
+        for (std::size_t i = begin; i < end; ++i) {
+            const int bi = bin_of_[i];
+            const int b2 = bi % nb[2], b1 = (bi / nb[2]) % nb[1], b0 = bi / (nb[1] * nb[2]);
+            int c0[3], c1[3], c2[3];
+            const int m0 = axis_bins(b0, nb[0], c0), m1 = axis_bins(b1, nb[1], c1),
+                      m2 = axis_bins(b2, nb[2], c2);
+            for (int a = 0; a < m0; ++a)
+                for (int bb = 0; bb < m1; ++bb)
+                    for (int c = 0; c < m2; ++c) {
+                        const auto bin = static_cast<std::size_t>((c0[a] * nb[1] + c1[bb]) * nb[2] +
+                                                                  c2[c]);
+                        for (auto q = bin_start_[bin]; q < bin_start_[bin + 1]; ++q) {
+                            const auto jj = static_cast<std::size_t>(bin_members_[
+                                static_cast<std::size_t>(q)]);
+                            if (jj <= i) continue;
+                            Vec3 ds = s[i] - s[jj];
+                            Vec3i image;
+                            for (int k = 0; k < 3; ++k) {
+                                const double shift = std::nearbyint(ds[k]);
+                                image[k] = static_cast<int>(shift);
+                                ds[k] -= shift;
+                            }
+                            const double range = radius[i] + radius[jj] + skin_;
+                            if ((h * ds).squaredNorm() < range * range) {
+                                my_j.push_back(static_cast<std::int32_t>(jj));
+                                my_image.push_back(static_cast<std::uint8_t>(
+                                    9 * (image[0] + 1) + 3 * (image[1] + 1) + (image[2] + 1)));
+                            }
+                        }
+                    }
+            pairs_.row_start[i + 1] = static_cast<std::int32_t>(my_j.size());
+        }
+    }
+    // Row counts were stored thread-locally relative to each thread's range; make them global.
+    pairs_.j.clear();
+    pairs_.image.clear();
+    for (int t = 0; t < thread_count; ++t) {
+        const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(thread_count);
+        const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(thread_count);
+        const auto offset = static_cast<std::int32_t>(pairs_.j.size());
+        for (std::size_t i = begin; i < end; ++i) pairs_.row_start[i + 1] += offset;
+        pairs_.j.insert(pairs_.j.end(), local_j[static_cast<std::size_t>(t)].begin(),
+                        local_j[static_cast<std::size_t>(t)].end());
+        pairs_.image.insert(pairs_.image.end(), local_image[static_cast<std::size_t>(t)].begin(),
+                            local_image[static_cast<std::size_t>(t)].end());
+    }
+
+    // Transpose by counting sort: for each particle, the pairs where it is j, in pair order.
+    pairs_.col_start.assign(n + 1, 0);
+    for (auto jj : pairs_.j) ++pairs_.col_start[static_cast<std::size_t>(jj) + 1];
+    for (std::size_t i = 0; i < n; ++i) pairs_.col_start[i + 1] += pairs_.col_start[i];
+    pairs_.col_pair.resize(pairs_.j.size());
+    {
+        std::vector<std::int32_t> fill(pairs_.col_start.begin(), pairs_.col_start.end() - 1);
+        for (std::size_t p = 0; p < pairs_.j.size(); ++p)
+            pairs_.col_pair[static_cast<std::size_t>(
+                fill[static_cast<std::size_t>(pairs_.j[p])]++)] = static_cast<std::int32_t>(p);
+    }
+
+    s_at_build_ = s;
+    h_at_build_ = h;
+    h_inv_at_build_ = cell.h_inv();
+}
+
+bool NeighborList::needs_rebuild(const std::vector<Vec3>& s, const Cell& cell) const {
+    if (s.size() != s_at_build_.size()) return true;
+    const Mat3& h = cell.h();
+    const double strain = ((h - h_at_build_) * h_inv_at_build_).norm(); // Frobenius >= 2-norm
+    const double budget = skin_ - strain * r_list_;
+    if (budget <= 0.0) return true;
+    const double limit_sq = 0.25 * budget * budget; // 2 |d| > budget  <=>  |d|^2 > budget^2/4
+    const auto n = static_cast<std::int64_t>(s.size());
+    int exceeded = 0;
+#pragma omp parallel for reduction(| : exceeded) schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if ((h * (s[k] - s_at_build_[k])).squaredNorm() > limit_sq) exceeded |= 1;
+    }
+    return exceeded != 0;
+}
+
+} // namespace flowarrest::sim

@@ -1,0 +1,72 @@
+#pragma once
+// neighbor_list: finds candidate pairs and their periodic image with bins in scaled space,
+// in O(N). Holds no physics.
+//
+// A pair (i, j), i < j, is listed when |r_ij| < R_i + R_j + skin, with
+// r_ij = x_i - x_j - h n for the integer image n fixed at the build. Scaled positions are
+// wrapped into [0, 1) only at a build, so n stays valid until the next one (as in LAMMPS).
+#include "sim/cell.hpp"
+#include "sim/types.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace flowarrest::sim {
+
+// Integer image n in {-1, 0, 1}^3 packed as 9 (n0 + 1) + 3 (n1 + 1) + (n2 + 1).
+constexpr int kImageCount = 27;
+inline Vec3i image_of_code(int code) { return {code / 9 - 1, (code / 3) % 3 - 1, code % 3 - 1}; }
+
+// Half list in compressed rows: pairs of i are [row_start[i], row_start[i+1]) and all have
+// j > i. The transpose (col_start, col_pair) lists, for each particle, the pairs where it is j.
+struct PairList {
+    std::vector<std::int32_t> row_start;
+    std::vector<std::int32_t> j;
+    std::vector<std::uint8_t> image;
+    std::vector<std::int32_t> col_start;
+    std::vector<std::int32_t> col_pair;
+
+    std::size_t size() const { return j.size(); }
+    std::size_t particle_count() const { return row_start.empty() ? 0 : row_start.size() - 1; }
+    // Index of pair (i, j) with i < j, or -1 when it is not listed.
+    std::int64_t find(std::int32_t i, std::int32_t j_wanted) const;
+};
+
+// The 27 image shifts h n for the current cell, indexed by image code.
+struct ImageShifts {
+    Vec3 shift[kImageCount];
+    explicit ImageShifts(const Mat3& h);
+};
+
+class NeighborList {
+  public:
+    // skin: extra listing distance beyond contact, in d; > 0.
+    explicit NeighborList(double skin = 0.2) : skin_(skin) {}
+
+    // Builds the list from scaled positions wrapped into [0, 1). Throws ConfigError when the
+    // cell is narrower than twice the listing range, where the minimum image is not unique.
+    void build(const std::vector<Vec3>& s_wrapped, const std::vector<double>& radius,
+               const Cell& cell);
+
+    // True when some pair may have come within contact range without being listed:
+    // 2 max_i |h (s_i - s_i^0)| + ||(h - h^0)(h^0)^-1||_F r_list > skin.
+    bool needs_rebuild(const std::vector<Vec3>& s, const Cell& cell) const;
+
+    const PairList& pairs() const { return pairs_; }
+    double skin() const { return skin_; }
+    double listing_range() const { return r_list_; }
+
+  private:
+    double skin_;
+    double r_list_ = 0.0; // largest listing distance, max(R_i + R_j) + skin
+    PairList pairs_;
+    std::vector<Vec3> s_at_build_;
+    Mat3 h_at_build_ = Mat3::Identity();
+    Mat3 h_inv_at_build_ = Mat3::Identity();
+    // Bins in scaled space (reused between builds to avoid allocation).
+    std::vector<std::int32_t> bin_of_;
+    std::vector<std::int32_t> bin_start_;
+    std::vector<std::int32_t> bin_members_;
+};
+
+} // namespace flowarrest::sim

@@ -1,0 +1,162 @@
+#include "sim/simulation.hpp"
+
+#include "sim/errors.hpp"
+#include "sim/integrator.hpp"
+#include "sim/observables.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+
+namespace flowarrest::sim {
+
+namespace {
+std::string problem(const char* name, double value, const char* requirement) {
+    std::ostringstream os;
+    os.precision(17);
+    os << name << " must be " << requirement << " (got " << value << ")";
+    return os.str();
+}
+} // namespace
+
+std::vector<std::string> SimulationParams::validate() const {
+    auto problems = contact.validate();
+    if (!(std::isfinite(dt) && dt > 0.0)) problems.push_back(problem("dt", dt, "> 0"));
+    if (!(std::isfinite(skin) && skin > 0.0)) problems.push_back(problem("skin", skin, "> 0"));
+    if (!(std::isfinite(drag) && drag >= 0.0)) problems.push_back(problem("drag", drag, ">= 0"));
+    if (!(max_overlap_ratio > 0.0 && max_overlap_ratio < 1.0))
+        problems.push_back(problem("max_overlap_ratio", max_overlap_ratio, "in (0, 1)"));
+    if (finite_check_interval < 1)
+        problems.push_back(problem("finite_check_interval",
+                                   static_cast<double>(finite_check_interval), ">= 1"));
+    return problems;
+}
+
+Simulation::Simulation(Particles particles, const Cell& cell, const SimulationParams& params,
+                       std::unique_ptr<CellDriver> driver)
+    : particles_(std::move(particles)), cell_(cell), params_(params), driver_(std::move(driver)),
+      neighbors_(params.skin) {
+    throw_if_invalid(params_.validate());
+    if (particles_.size() == 0) throw ConfigError("number of particles N must be > 0 (got 0)");
+    if (!driver_) throw ConfigError("a cell driver is required");
+    rebuild();
+}
+
+void Simulation::set_driver(std::unique_ptr<CellDriver> driver) {
+    if (!driver) throw ConfigError("a cell driver is required");
+    driver_ = std::move(driver);
+}
+
+void Simulation::set_contact_params(const ContactParams& contact) {
+    throw_if_invalid(contact.validate());
+    params_.contact = contact;
+    if (!contact.frictional())
+        springs_.clear(); // a frictionless model keeps no history
+    else if (springs_.size() != neighbors_.pairs().size())
+        springs_.assign(neighbors_.pairs().size(), TangentialSpring{});
+}
+
+void Simulation::set_drag(double drag) {
+    if (!(std::isfinite(drag) && drag >= 0.0)) throw ConfigError(problem("drag", drag, ">= 0"));
+    params_.drag = drag;
+}
+
+void Simulation::rebuild(bool force_reduction) {
+    rebuild_list(force_reduction);
+    recompute_forces();
+}
+
+void Simulation::rebuild_list(bool force_reduction) {
+    if (force_reduction || cell_.needs_reduction()) {
+        const Mat3i M = cell_.reduce();
+        const Mat3 M_inv = M.cast<double>().inverse(); // exact: M is unit upper-triangular integer
+        for (auto& s : particles_.s) s = M_inv * s;
+        ++reductions_;
+    }
+    for (auto& s : particles_.s) {
+        for (int k = 0; k < 3; ++k) {
+            s[k] -= std::floor(s[k]);
+            if (s[k] >= 1.0) s[k] = 0.0; // floor of a tiny negative number rounds up to 1
+        }
+    }
+    update_real_positions(particles_, cell_);
+    const PairList old_pairs = neighbors_.pairs();
+    neighbors_.build(particles_.s, particles_.radius, cell_);
+    if (params_.contact.frictional())
+        springs_ = carry_springs(old_pairs, springs_, neighbors_.pairs());
+    ++rebuilds_;
+}
+
+void Simulation::recompute_forces() {
+    sums_ = compute_forces(params_.contact, cell_, neighbors_.pairs(), springs_, params_.dt,
+                           params_.drag, particles_, scratch_);
+    check_overlap();
+}
+
+Mat3 Simulation::stress() const { return cauchy_stress(particles_, cell_, sums_.virial); }
+
+void Simulation::step() {
+    const double dt = params_.dt;
+    const bool rotate = params_.contact.frictional();
+    const Mat3 zero = Mat3::Zero();
+
+    const double t0 = omp_get_wtime();
+    driver_->half_kick(cell_, driver_->needs_stress() ? stress() : zero, dt);
+    kick_particles(particles_, cell_.velocity_gradient(), dt, rotate);
+    drift(particles_, cell_, dt, step_ + 1);
+    ++step_;
+    const double t1 = omp_get_wtime();
+
+    const bool must_rebuild =
+        cell_.needs_reduction() || neighbors_.needs_rebuild(particles_.s, cell_);
+    double t2 = omp_get_wtime();
+    if (must_rebuild) {
+        rebuild_list();
+        t2 = omp_get_wtime();
+    }
+    recompute_forces();
+    const double t3 = omp_get_wtime();
+    kick_particles(particles_, cell_.velocity_gradient(), dt, rotate);
+    driver_->half_kick(cell_, driver_->needs_stress() ? stress() : zero, dt);
+    const double t4 = omp_get_wtime();
+    timings_.integration += (t1 - t0) + (t4 - t3);
+    timings_.neighbors += t2 - t1;
+    timings_.forces += t3 - t2;
+
+    if (!sums_.virial.allFinite() || step_ % params_.finite_check_interval == 0) check_finite();
+}
+
+void Simulation::check_overlap() const {
+    if (sums_.max_overlap_ratio > params_.max_overlap_ratio) {
+        std::ostringstream os;
+        os << "step " << step_ << ": overlap delta/(R_i+R_j) = " << sums_.max_overlap_ratio
+           << " between particles " << sums_.max_overlap_i << " and " << sums_.max_overlap_j
+           << " exceeds max_overlap_ratio = " << params_.max_overlap_ratio
+           << " (blown-up run: reduce dt or the loading rate)";
+        throw NumericalError(os.str());
+    }
+}
+
+void Simulation::check_finite() const {
+    const auto& p = particles_;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const char* what = nullptr;
+        if (!p.x[i].allFinite()) what = "position";
+        else if (!p.u[i].allFinite()) what = "velocity";
+        else if (!p.force[i].allFinite()) what = "force";
+        else if (!p.omega[i].allFinite()) what = "angular velocity";
+        else if (!p.torque[i].allFinite()) what = "torque";
+        if (what)
+            throw NumericalError("step " + std::to_string(step_) + ": particle " +
+                                 std::to_string(i) + " has a non-finite " + what +
+                                 " (blown-up run)");
+    }
+    if (!sums_.virial.allFinite())
+        throw NumericalError("step " + std::to_string(step_) + ": contact virial is non-finite");
+    if (!cell_.h().allFinite() || !cell_.velocity_gradient().allFinite())
+        throw NumericalError("step " + std::to_string(step_) + ": cell h or L is non-finite");
+}
+
+} // namespace flowarrest::sim

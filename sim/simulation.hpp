@@ -1,0 +1,95 @@
+#pragma once
+// simulation: owns one run's state (particles, cell, pair list, contact history) and advances
+// it step by step with a cell driver. Checks for blown-up states as it goes.
+#include "sim/cell.hpp"
+#include "sim/cell_driver.hpp"
+#include "sim/contact_model.hpp"
+#include "sim/forces.hpp"
+#include "sim/neighbor_list.hpp"
+#include "sim/particles.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace flowarrest::sim {
+
+struct SimulationParams {
+    ContactParams contact;
+    double dt = 0.02;                // time step, tau0 = sqrt(m/k_n); PRL value
+    double skin = 0.2;               // neighbor skin, d: a pair is listed when r < R_i + R_j + skin
+    double drag = 0.0;               // viscous drag F = -drag u, m/tau0; 0 = none
+    double max_overlap_ratio = 0.2;  // delta / (R_i + R_j) above which the run has blown up
+    long finite_check_interval = 100; // steps between full scans for non-finite values, >= 1
+    std::vector<std::string> validate() const;
+};
+
+// Wall-clock seconds spent in each part of step(), accumulated since construction.
+struct StepTimings {
+    double forces = 0;      // contact forces, torques and virial
+    double neighbors = 0;   // rebuild checks, lattice reductions and list builds
+    double integration = 0; // kicks, drift and cell driver
+};
+
+class Simulation {
+  public:
+    // particles: with scaled positions s set (other positions are derived). Throws ConfigError
+    // for invalid parameters or a cell narrower than twice the listing range.
+    Simulation(Particles particles, const Cell& cell, const SimulationParams& params,
+               std::unique_ptr<CellDriver> driver);
+
+    // One velocity-Verlet step. Throws NumericalError (with step and particle) on blow-up.
+    void step();
+    void run(long steps) {
+        for (long k = 0; k < steps; ++k) step();
+    }
+
+    void set_driver(std::unique_ptr<CellDriver> driver);
+    void set_contact_params(const ContactParams& contact);
+    void set_drag(double drag);
+
+    // Rebuilds the pair list now, after a lattice reduction when requested (and always when
+    // the cell needs one), then recomputes forces with the current velocities.
+    void rebuild(bool force_reduction = false);
+    // Recomputes forces, torques and the virial at the current state; advances the springs
+    // by one dt as a step would. For tests and for drivers that need a fresh stress.
+    void recompute_forces();
+
+    const Particles& particles() const { return particles_; }
+    Particles& mutable_particles() { return particles_; }
+    const Cell& cell() const { return cell_; }
+    const SimulationParams& params() const { return params_; }
+    const PairList& pairs() const { return neighbors_.pairs(); }
+    const std::vector<TangentialSpring>& springs() const { return springs_; }
+    const ForceSums& force_sums() const { return sums_; }
+    const CellDriver& driver() const { return *driver_; }
+
+    // Symmetrised Cauchy stress of the current state.
+    Mat3 stress() const;
+
+    long step_count() const { return step_; }
+    double time() const { return static_cast<double>(step_) * params_.dt; }
+    long neighbor_rebuilds() const { return rebuilds_; }
+    long lattice_reductions() const { return reductions_; }
+    const StepTimings& timings() const { return timings_; }
+
+  private:
+    void rebuild_list(bool force_reduction = false);
+    void check_overlap() const;
+    void check_finite() const;
+
+    Particles particles_;
+    Cell cell_;
+    SimulationParams params_;
+    std::unique_ptr<CellDriver> driver_;
+    NeighborList neighbors_;
+    std::vector<TangentialSpring> springs_; // parallel to the pair list; empty when frictionless
+    ForceScratch scratch_;
+    ForceSums sums_;
+    long step_ = 0;
+    long rebuilds_ = 0;
+    long reductions_ = 0;
+    StepTimings timings_;
+};
+
+} // namespace flowarrest::sim

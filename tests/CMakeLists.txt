@@ -1,0 +1,24 @@
+# One executable per test file; every GoogleTest case becomes its own ctest entry.
+include(GoogleTest)
+
+function(flowarrest_test name source)
+    add_executable(${name} ${source} ${ARGN})
+    target_link_libraries(${name} PRIVATE flowarrest::sim GTest::gtest GTest::gtest_main
+        OpenMP::OpenMP_CXX flowarrest_warnings flowarrest_optimise)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_library(flowarrest_test_support STATIC support/reference_forces.cpp support/scenes.cpp)
+target_link_libraries(flowarrest_test_support PUBLIC flowarrest::sim
+    PRIVATE flowarrest_warnings flowarrest_optimise)
+target_include_directories(flowarrest_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+foreach(t contact_model cell neighbor_list particles simulation)
+    flowarrest_test(${t}_test sim/${t}_test.cpp)
+    target_link_libraries(${t}_test PRIVATE flowarrest_test_support)
+endforeach()
+foreach(t collision conservation skewed_cell determinism)
+    flowarrest_test(${t}_test physics/${t}_test.cpp)
+    target_link_libraries(${t}_test PRIVATE flowarrest_test_support)
+endforeach()

@@ -1,0 +1,26 @@
+#pragma once
+// Small reproducible scenes shared by the tests.
+#include "sim/cell.hpp"
+#include "sim/particles.hpp"
+#include "sim/simulation.hpp"
+
+#include <cstdint>
+#include <memory>
+
+namespace flowarrest::testing {
+
+// n polydisperse spheres (width 0.1) inserted at packing fraction phi in a cube, with random
+// peculiar velocities of rms speed v_rms per component and, if spin > 0, random spins.
+struct GasScene {
+    sim::Particles particles;
+    sim::Cell cell;
+};
+GasScene make_gas(long n, double phi, std::uint64_t seed, double v_rms, double spin = 0.0);
+
+// A frictionless dense packing: inserted at phi 0.3, compressed affinely to phi_final over
+// compress_steps, then relaxed with drag. Returns the simulation, driver at rest.
+std::unique_ptr<sim::Simulation> make_dense(long n, double phi_final, std::uint64_t seed,
+                                            const sim::SimulationParams& params,
+                                            long compress_steps = 4000);
+
+} // namespace flowarrest::testing
