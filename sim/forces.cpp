@@ -1,5 +1,7 @@
 #include "sim/forces.hpp"
 
+#include "sim/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -103,7 +105,7 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
     const ImageShifts shifts(cell.h());
     const Mat3& L = cell.velocity_gradient();
 
-#pragma omp parallel
+#pragma omp parallel if (static_cast<std::int64_t>(n) >= kMinParallelItems)
     {
 #pragma omp for schedule(static)
         for (std::int64_t b = 0; b < static_cast<std::int64_t>(block_count); ++b) {
@@ -150,7 +152,7 @@ std::vector<TangentialSpring> carry_springs(const PairList& old_pairs,
     if (old_springs.empty() || old_pairs.particle_count() != new_pairs.particle_count())
         return springs;
     const auto n = static_cast<std::int64_t>(new_pairs.particle_count());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (std::int64_t ii = 0; ii < n; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         const auto old_begin = static_cast<std::size_t>(old_pairs.row_start[i]);

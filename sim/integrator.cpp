@@ -1,6 +1,7 @@
 #include "sim/integrator.hpp"
 
 #include "sim/errors.hpp"
+#include "sim/parallel.hpp"
 
 #include <cstdint>
 #include <string>
@@ -12,7 +13,7 @@ void kick_particles(Particles& p, const Mat3& L, double dt, bool rotate) {
     const double half_dt = 0.5 * dt;
     const bool affine = !L.isZero(0.0);
     const Mat3 E = exp_upper_triangular(-L, 0.25 * dt);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (std::int64_t ii = 0; ii < n; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         if (affine) {
@@ -39,7 +40,7 @@ void drift(Particles& p, Cell& cell, double dt, long step) {
     const Mat3 h = cell.h();
     const Mat3 step_map = dt * h_mid_inv;
     const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (std::int64_t ii = 0; ii < n; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         p.s[i] += step_map * p.u[i];
@@ -50,7 +51,7 @@ void drift(Particles& p, Cell& cell, double dt, long step) {
 void update_real_positions(Particles& p, const Cell& cell) {
     const Mat3 h = cell.h();
     const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (std::int64_t ii = 0; ii < n; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         p.x[i] = h * p.s[i];

@@ -1,6 +1,7 @@
 #include "sim/neighbor_list.hpp"
 
 #include "sim/errors.hpp"
+#include "sim/parallel.hpp"
 
 #include <omp.h>
 
@@ -86,7 +87,7 @@ void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& 
     std::vector<std::vector<std::uint8_t>> local_image(static_cast<std::size_t>(thread_count));
     pairs_.row_start.assign(n + 1, 0);
 
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (static_cast<std::int64_t>(n) >= kMinParallelItems)
     for (int t = 0; t < thread_count; ++t) {
         const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(thread_count);
         const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(thread_count);
@@ -165,7 +166,7 @@ bool NeighborList::needs_rebuild(const std::vector<Vec3>& s, const Cell& cell) c
     const double limit_sq = 0.25 * budget * budget; // 2 |d| > budget  <=>  |d|^2 > budget^2/4
     const auto n = static_cast<std::int64_t>(s.size());
     int exceeded = 0;
-#pragma omp parallel for reduction(| : exceeded) schedule(static)
+#pragma omp parallel for reduction(| : exceeded) schedule(static) if (n >= kMinParallelItems)
     for (std::int64_t i = 0; i < n; ++i) {
         const auto k = static_cast<std::size_t>(i);
         if ((h * (s[k] - s_at_build_[k])).squaredNorm() > limit_sq) exceeded |= 1;

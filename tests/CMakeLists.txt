@@ -6,7 +6,10 @@ function(flowarrest_test name source)
     target_link_libraries(${name} PRIVATE flowarrest::sim GTest::gtest GTest::gtest_main
         OpenMP::OpenMP_CXX flowarrest_warnings flowarrest_optimise)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    # Passive waiting: ctest runs tests side by side on 2 cores, and spinning OpenMP
+    # threads would then steal each other's time slices.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+        PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endfunction()
 
 add_library(flowarrest_test_support STATIC support/reference_forces.cpp support/scenes.cpp)

@@ -1,0 +1,68 @@
+// A seed gives a bit-identical run, for any number of OpenMP threads.
+#include "sim/cell_driver.hpp"
+#include "sim/simulation.hpp"
+
+#include "support/scenes.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+
+using namespace flowarrest::sim;
+
+namespace {
+
+struct Snapshot {
+    std::vector<Vec3> s, u, omega, force;
+    std::vector<Vec3> springs;
+    Mat3 h, virial;
+};
+
+Snapshot run_sheared(std::uint64_t seed, int threads) {
+    omp_set_num_threads(threads);
+    SimulationParams params;
+    params.contact.mu_s = 0.5;
+    // Above kMinParallelItems, so that every loop really runs on `threads` threads.
+    auto sim = flowarrest::testing::make_dense(1500, 0.61, seed, params, 1500);
+    sim->set_driver(std::make_unique<PrescribedDeformation>(
+        PrescribedDeformation::simple_shear_xy(0.02)));
+    sim->run(1000);
+    Snapshot out{sim->particles().s, sim->particles().u, sim->particles().omega,
+                 sim->particles().force, {}, sim->cell().h(), sim->force_sums().virial};
+    for (const auto& sp : sim->springs()) out.springs.push_back(sp.xi);
+    omp_set_num_threads(omp_get_num_procs());
+    return out;
+}
+
+bool bit_identical(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+void expect_identical(const Snapshot& a, const Snapshot& b) {
+    EXPECT_TRUE(bit_identical(a.s, b.s));
+    EXPECT_TRUE(bit_identical(a.u, b.u));
+    EXPECT_TRUE(bit_identical(a.omega, b.omega));
+    EXPECT_TRUE(bit_identical(a.force, b.force));
+    EXPECT_TRUE(bit_identical(a.springs, b.springs));
+    EXPECT_EQ(std::memcmp(a.h.data(), b.h.data(), sizeof(Mat3)), 0);
+    EXPECT_EQ(std::memcmp(a.virial.data(), b.virial.data(), sizeof(Mat3)), 0);
+}
+
+} // namespace
+
+TEST(Determinism, SameSeedGivesABitIdenticalRun) {
+    const Snapshot a = run_sheared(51, 2);
+    const Snapshot b = run_sheared(51, 2);
+    expect_identical(a, b);
+    const Snapshot c = run_sheared(52, 2);
+    EXPECT_FALSE(bit_identical(a.s, c.s)); // and another seed gives another run
+}
+
+TEST(Determinism, ThreadCountDoesNotChangeASingleBit) {
+    const Snapshot one = run_sheared(53, 1);
+    const Snapshot two = run_sheared(53, 2);
+    const Snapshot three = run_sheared(53, 3);
+    expect_identical(one, two);
+    expect_identical(one, three);
+}

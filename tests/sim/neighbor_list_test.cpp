@@ -1,0 +1,113 @@
+#include "sim/neighbor_list.hpp"
+
+#include "sim/errors.hpp"
+#include "sim/preparation.hpp"
+
+#include "support/scenes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+using namespace flowarrest::sim;
+
+namespace {
+
+std::set<std::pair<int, int>> listed(const PairList& pairs) {
+    std::set<std::pair<int, int>> out;
+    for (std::size_t i = 0; i + 1 < pairs.row_start.size(); ++i)
+        for (auto p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p)
+            out.insert({static_cast<int>(i), pairs.j[static_cast<std::size_t>(p)]});
+    return out;
+}
+
+std::vector<Vec3> wrapped(std::vector<Vec3> s) {
+    for (auto& v : s)
+        for (int k = 0; k < 3; ++k) v[k] -= std::floor(v[k]);
+    return s;
+}
+
+} // namespace
+
+TEST(NeighborList, ListsExactlyThePairsWithinRangeInASkewedCell) {
+    auto gas = flowarrest::testing::make_gas(400, 0.3, 21, 0.0);
+    Mat3 h = gas.cell.h();
+    h(0, 1) = 0.45 * h(0, 0);
+    h(0, 2) = -0.3 * h(0, 0);
+    h(1, 2) = 0.5 * h(1, 1);
+    const Cell cell(h);
+    const double skin = 0.3;
+    NeighborList list(skin);
+    const auto s = wrapped(gas.particles.s);
+    list.build(s, gas.particles.radius, cell);
+
+    std::set<std::pair<int, int>> expected;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        for (std::size_t j = i + 1; j < s.size(); ++j) {
+            const double range = gas.particles.radius[i] + gas.particles.radius[j] + skin;
+            if (cell.minimum_image(s[i], s[j]).norm() < range)
+                expected.insert({static_cast<int>(i), static_cast<int>(j)});
+        }
+    EXPECT_EQ(listed(list.pairs()), expected);
+    EXPECT_GT(expected.size(), 100u); // the scene is dense enough to test something
+}
+
+TEST(NeighborList, ImagesReproduceTheMinimumImageVector) {
+    auto gas = flowarrest::testing::make_gas(300, 0.3, 22, 0.0);
+    const auto s = wrapped(gas.particles.s);
+    NeighborList list(0.2);
+    list.build(s, gas.particles.radius, gas.cell);
+    const ImageShifts shifts(gas.cell.h());
+    const auto& pairs = list.pairs();
+    for (std::size_t i = 0; i < s.size(); ++i)
+        for (auto p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) {
+            const auto j = static_cast<std::size_t>(pairs.j[static_cast<std::size_t>(p)]);
+            const Vec3 r = gas.cell.h() * (s[i] - s[j]) - shifts.shift[pairs.image[static_cast<std::size_t>(p)]];
+            EXPECT_LT((r - gas.cell.minimum_image(s[i], s[j])).norm(), 1e-12);
+        }
+}
+
+TEST(NeighborList, TransposeListsEveryPairOnceUnderItsSecondParticle) {
+    auto gas = flowarrest::testing::make_gas(300, 0.3, 23, 0.0);
+    NeighborList list(0.2);
+    list.build(wrapped(gas.particles.s), gas.particles.radius, gas.cell);
+    const auto& pairs = list.pairs();
+    std::vector<int> seen(pairs.size(), 0);
+    for (std::size_t j = 0; j < pairs.particle_count(); ++j)
+        for (auto q = pairs.col_start[j]; q < pairs.col_start[j + 1]; ++q) {
+            const auto p = static_cast<std::size_t>(pairs.col_pair[static_cast<std::size_t>(q)]);
+            EXPECT_EQ(pairs.j[p], static_cast<int>(j));
+            ++seen[p];
+        }
+    for (int count : seen) EXPECT_EQ(count, 1);
+    ASSERT_GT(pairs.size(), 0u);
+    EXPECT_EQ(pairs.find(0, 0), -1);
+}
+
+TEST(NeighborList, RebuildIsRequestedByDisplacementAndByCellStrain) {
+    auto gas = flowarrest::testing::make_gas(200, 0.3, 24, 0.0);
+    const auto s = wrapped(gas.particles.s);
+    NeighborList list(0.2);
+    list.build(s, gas.particles.radius, gas.cell);
+    EXPECT_FALSE(list.needs_rebuild(s, gas.cell));
+    auto moved = s;
+    moved[17] += gas.cell.to_scaled(Vec3(0.11, 0.0, 0.0)); // 2 x 0.11 > skin 0.2
+    EXPECT_TRUE(list.needs_rebuild(moved, gas.cell));
+    moved[17] = s[17] + gas.cell.to_scaled(Vec3(0.09, 0.0, 0.0));
+    EXPECT_FALSE(list.needs_rebuild(moved, gas.cell));
+    Mat3 h = gas.cell.h();
+    h(0, 1) += 0.2 * h(1, 1); // strain 0.2 times the listing range > skin
+    EXPECT_TRUE(list.needs_rebuild(s, Cell(h)));
+}
+
+TEST(NeighborList, CellNarrowerThanTwiceTheRangeIsAConfigError) {
+    Particles p = make_polydisperse({8, 0.1, 1.0}, 1);
+    const Cell cell = Cell::cube(2.5); // half width 1.25 < 2 R_max + skin = 1.3
+    try {
+        NeighborList(0.2).build(p.s, p.radius, cell);
+        FAIL();
+    } catch (const flowarrest::ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("cell smaller than the interaction range"),
+                  std::string::npos);
+    }
+}
