@@ -25,9 +25,11 @@ target_compile_options(flowarrest_warnings INTERFACE
     -Wall -Wextra -Wshadow -Wconversion -Wsign-conversion -Wdouble-promotion
     $<$<BOOL:${FLOWARREST_WERROR}>:-Werror>)
 
-# Release flags: no -ffast-math, so results stay IEEE and bit-reproducible.
+# Release flags: no -ffast-math, and no contraction of a*b+c into FMA, so that results stay
+# IEEE, bit-identical for any thread count, and the same with and without -march=native.
 add_library(flowarrest_optimise INTERFACE)
 target_compile_options(flowarrest_optimise INTERFACE
+    -ffp-contract=off
     $<$<CONFIG:Release>:-O3>
     $<$<AND:$<CONFIG:Release>,$<BOOL:${FLOWARREST_NATIVE}>>:-march=native>)
 

@@ -60,13 +60,14 @@ inline double torque_arm_length(TorqueArm arm, double radius, double delta) {
 }
 
 // Normal force only: the frictionless model keeps no tangential state.
-inline Vec3 normal_contact_force(const ContactParams& p, const ContactGeometry& g) {
+// Both force functions sit in the innermost loop and are always inlined.
+[[gnu::always_inline]] inline Vec3 normal_contact_force(const ContactParams& p, const ContactGeometry& g) {
     const double v_n = g.v_ij.dot(g.n);
     return (p.k_n * g.delta - g.m_eff * p.gamma_n * v_n) * g.n;
 }
 
 // Full frictional force; updates the tangential spring by one step of length dt.
-inline ContactForce contact_force(const ContactParams& p, const ContactGeometry& g,
+[[gnu::always_inline]] inline ContactForce contact_force(const ContactParams& p, const ContactGeometry& g,
                                   TangentialSpring& spring, double dt) {
     const double v_n = g.v_ij.dot(g.n);
     const double f_n = p.k_n * g.delta - g.m_eff * p.gamma_n * v_n;
