@@ -41,29 +41,41 @@ Options parse(int argc, char** argv) {
     for (int k = 1; k < argc; ++k) {
         const std::string arg = argv[k];
         auto value = [&]() -> std::string {
-            if (k + 1 >= argc) usage_error(arg + " needs a value");
+            if (k + 1 >= argc)
+                usage_error(arg + " needs a value");
             return argv[++k];
         };
         try {
-            if (arg == "--n") o.n = std::stol(value());
-            else if (arg == "--mu-s") o.mu_s = std::stod(value());
-            else if (arg == "--threads") o.threads = std::stoi(value());
-            else if (arg == "--steps") o.steps = std::stol(value());
-            else if (arg == "--repeat") o.repeat = std::stoi(value());
-            else if (arg == "--seed") o.seed = std::stoul(value());
+            if (arg == "--n")
+                o.n = std::stol(value());
+            else if (arg == "--mu-s")
+                o.mu_s = std::stod(value());
+            else if (arg == "--threads")
+                o.threads = std::stoi(value());
+            else if (arg == "--steps")
+                o.steps = std::stol(value());
+            else if (arg == "--repeat")
+                o.repeat = std::stoi(value());
+            else if (arg == "--seed")
+                o.seed = std::stoul(value());
             else if (arg == "--help") {
                 std::puts("bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] "
                           "[--seed SEED]");
                 std::exit(0);
-            } else usage_error("unknown option " + arg);
+            } else
+                usage_error("unknown option " + arg);
         } catch (const std::logic_error&) {
             usage_error("bad value for " + arg);
         }
     }
-    if (o.n <= 0) usage_error("--n must be > 0");
-    if (o.threads <= 0) usage_error("--threads must be > 0");
-    if (o.repeat <= 0) usage_error("--repeat must be > 0");
-    if (o.steps < 0) o.steps = o.n >= 10000 ? 5000 : 20000;
+    if (o.n <= 0)
+        usage_error("--n must be > 0");
+    if (o.threads <= 0)
+        usage_error("--threads must be > 0");
+    if (o.repeat <= 0)
+        usage_error("--repeat must be > 0");
+    if (o.steps < 0)
+        o.steps = o.n >= 10000 ? 5000 : 20000;
     return o;
 }
 
@@ -93,9 +105,9 @@ int main(int argc, char** argv) {
         // Affine compression phi 0.10 -> 0.600 in 10000 steps: ln(V0/V1) = 3 rate T.
         const long compress_steps = 10000;
         const double rate = std::log(phi_dense / phi_insert) / (3.0 * compress_steps * params.dt);
-        Simulation sim(std::move(particles), cell, params,
-                       std::make_unique<PrescribedDeformation>(
-                           PrescribedDeformation::isotropic(-rate)));
+        Simulation sim(
+            std::move(particles), cell, params,
+            std::make_unique<PrescribedDeformation>(PrescribedDeformation::isotropic(-rate)));
         sim.run(compress_steps);
         sim.set_driver(std::make_unique<PrescribedDeformation>(PrescribedDeformation::none()));
         sim.set_drag(0.05);
@@ -105,8 +117,8 @@ int main(int argc, char** argv) {
         ContactParams sheared = params.contact;
         sheared.mu_s = o.mu_s;
         sim.set_contact_params(sheared);
-        sim.set_driver(std::make_unique<PrescribedDeformation>(
-            PrescribedDeformation::simple_shear_xy(1e-3)));
+        sim.set_driver(
+            std::make_unique<PrescribedDeformation>(PrescribedDeformation::simple_shear_xy(1e-3)));
         sim.run(1000);
 
         const long rebuilds_before = sim.neighbor_rebuilds();
@@ -118,14 +130,16 @@ int main(int argc, char** argv) {
 
         const double throughput = static_cast<double>(o.n) * static_cast<double>(o.steps) / seconds;
         const double z = coordination_number(sim.force_sums().contacts, sim.particles().size());
-        std::printf("%ld\t%.17g\t%d\t%ld\t%.6f\t%.6e\t%ld\t%.4f\n", o.n, o.mu_s, o.threads,
-                    o.steps, seconds, throughput, sim.neighbor_rebuilds() - rebuilds_before, z);
+        std::printf("%ld\t%.17g\t%d\t%ld\t%.6f\t%.6e\t%ld\t%.4f\n", o.n, o.mu_s, o.threads, o.steps,
+                    seconds, throughput, sim.neighbor_rebuilds() - rebuilds_before, z);
         std::fflush(stdout);
         std::fprintf(stderr,
-                     "bench_core: phi %.4f; seconds in forces %.3f, neighbors %.3f, "
-                     "integration %.3f\n",
-                     packing_fraction(sim.particles(), sim.cell()), after.forces - before.forces,
-                     after.neighbors - before.neighbors, after.integration - before.integration);
+                     "bench_core: phi %.4f; listed pairs per particle %.3f; seconds in forces "
+                     "%.3f, neighbors %.3f, integration %.3f\n",
+                     packing_fraction(sim.particles(), sim.cell()),
+                     static_cast<double>(sim.pairs().size()) / static_cast<double>(o.n),
+                     after.forces - before.forces, after.neighbors - before.neighbors,
+                     after.integration - before.integration);
     }
     return 0;
 }

@@ -47,7 +47,8 @@ void Cell::set_h(const Mat3& h) {
 }
 
 void Cell::set_velocity_gradient(const Mat3& L) {
-    if (!L.allFinite()) throw NumericalError("cell velocity gradient L is not finite");
+    if (!L.allFinite())
+        throw NumericalError("cell velocity gradient L is not finite");
     if (L(1, 0) != 0.0 || L(2, 0) != 0.0 || L(2, 1) != 0.0)
         throw ConfigError("cell velocity gradient L must be upper-triangular, like h");
     L_ = L;
@@ -59,7 +60,8 @@ Vec3 Cell::perpendicular_widths() const {
 
 Vec3 Cell::minimum_image(const Vec3& s_i, const Vec3& s_j) const {
     Vec3 ds = s_i - s_j;
-    for (int k = 0; k < 3; ++k) ds[k] -= std::nearbyint(ds[k]);
+    for (int k = 0; k < 3; ++k)
+        ds[k] -= std::nearbyint(ds[k]);
     return h_ * ds;
 }
 

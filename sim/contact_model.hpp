@@ -20,11 +20,11 @@ enum class TorqueArm {
 };
 
 struct ContactParams {
-    double k_n = 1.0;            // normal spring stiffness, k_n (unit of force per length)
-    double k_t = 2.0 / 7.0;      // tangential spring stiffness (Silbert 2001: 2/7 k_n)
-    double gamma_n = 0.1118;     // normal damping rate, 1/time; F = -m_eff gamma_n v_n
-    double gamma_t = 0.0559;     // tangential damping rate, 1/time (LAMMPS default gamma_n/2)
-    double mu_s = 0.5;           // Coulomb friction coefficient, >= 0; 0 = frictionless
+    double k_n = 1.0;        // normal spring stiffness, k_n (unit of force per length)
+    double k_t = 2.0 / 7.0;  // tangential spring stiffness (Silbert 2001: 2/7 k_n)
+    double gamma_n = 0.1118; // normal damping rate, 1/time; F = -m_eff gamma_n v_n
+    double gamma_t = 0.0559; // tangential damping rate, 1/time (LAMMPS default gamma_n/2)
+    double mu_s = 0.5;       // Coulomb friction coefficient, >= 0; 0 = frictionless
     TorqueArm torque_arm = TorqueArm::radius;
 
     bool frictional() const { return mu_s > 0.0; }
@@ -33,13 +33,13 @@ struct ContactParams {
 
 // Geometry and kinematics of one overlapping pair.
 struct ContactGeometry {
-    Vec3 n;             // unit normal, from j to i
-    double r;           // centre distance |r_ij|
-    double delta;       // overlap R_i + R_j - r, > 0
-    Vec3 v_ij;          // relative velocity of the centres, including the affine part L r_ij
+    Vec3 n;       // unit normal, from j to i
+    double r;     // centre distance |r_ij|
+    double delta; // overlap R_i + R_j - r, > 0
+    Vec3 v_ij;    // relative velocity of the centres, including the affine part L r_ij
     Vec3 omega_i, omega_j;
     double radius_i, radius_j;
-    double m_eff;       // m_i m_j / (m_i + m_j)
+    double m_eff; // m_i m_j / (m_i + m_j)
 };
 
 // Tangential spring of one contact, stored in the lab frame for the pair (i, j) with i < j.
@@ -52,7 +52,7 @@ struct ContactForce {
     Vec3 force;      // total force on i (force on j is minus this)
     Vec3 n_cross_ft; // n x F_t; torque on i is -a_i n x F_t and on j is -a_j n x F_t
     double arm_i, arm_j;
-    bool sliding;    // the Coulomb cap was active this step
+    bool sliding; // the Coulomb cap was active this step
 };
 
 inline double torque_arm_length(TorqueArm arm, double radius, double delta) {
@@ -61,14 +61,16 @@ inline double torque_arm_length(TorqueArm arm, double radius, double delta) {
 
 // Normal force only: the frictionless model keeps no tangential state.
 // Both force functions sit in the innermost loop and are always inlined.
-[[gnu::always_inline]] inline Vec3 normal_contact_force(const ContactParams& p, const ContactGeometry& g) {
+[[gnu::always_inline]] inline Vec3 normal_contact_force(const ContactParams& p,
+                                                        const ContactGeometry& g) {
     const double v_n = g.v_ij.dot(g.n);
     return (p.k_n * g.delta - g.m_eff * p.gamma_n * v_n) * g.n;
 }
 
 // Full frictional force; updates the tangential spring by one step of length dt.
-[[gnu::always_inline]] inline ContactForce contact_force(const ContactParams& p, const ContactGeometry& g,
-                                  TangentialSpring& spring, double dt) {
+[[gnu::always_inline]] inline ContactForce contact_force(const ContactParams& p,
+                                                         const ContactGeometry& g,
+                                                         TangentialSpring& spring, double dt) {
     const double v_n = g.v_ij.dot(g.n);
     const double f_n = p.k_n * g.delta - g.m_eff * p.gamma_n * v_n;
     const double arm_i = torque_arm_length(p.torque_arm, g.radius_i, g.delta);

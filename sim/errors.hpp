@@ -24,10 +24,12 @@ struct IoError : std::runtime_error {
 
 // Throws ConfigError with all problems joined by "; " when the list is not empty.
 inline void throw_if_invalid(const std::vector<std::string>& problems) {
-    if (problems.empty()) return;
+    if (problems.empty())
+        return;
     std::string message;
     for (const auto& p : problems) {
-        if (!message.empty()) message += "; ";
+        if (!message.empty())
+            message += "; ";
         message += p;
     }
     throw ConfigError(message);

@@ -18,11 +18,17 @@ constexpr std::size_t kRowBlock = 64;
 // kScatter: add each pair force to both particles at once (one thread). Otherwise store it
 // per pair for the gather pass. Both orders of summation are the same (see gather below).
 template <bool kFriction, bool kScatter>
-void pair_forces_for_rows(const ContactParams& params, const Mat3& L, const ImageShifts& shifts,
-                          const PairList& pairs, std::vector<TangentialSpring>& springs, double dt,
-                          const Particles& pt, Particles& pt_out, ForceScratch& scratch,
-                          std::size_t row_begin,
-                          std::size_t row_end, ForceSums& sums) {
+void pair_forces_for_rows(const ContactParams& params_in, const Mat3& L_in,
+                          const ImageShifts& shifts, const PairList& pairs,
+                          std::vector<TangentialSpring>& springs, double dt, const Particles& pt,
+                          Particles& pt_out, ForceScratch& scratch, std::size_t row_begin,
+                          std::size_t row_end, ForceSums& block_sums) {
+    // Local copies: through references the compiler must assume that the force and spring
+    // stores alias them, and would reload the parameters and store the sums on every pair.
+    const ContactParams params = params_in;
+    const Mat3 L = L_in;
+    const bool affine = !L.isZero(0.0);
+    ForceSums sums = block_sums;
     for (std::size_t i = row_begin; i < row_end; ++i) {
         const Vec3 x_i = pt.x[i];
         const Vec3 u_i = pt.u[i];
@@ -42,7 +48,8 @@ void pair_forces_for_rows(const ContactParams& params, const Mat3& L, const Imag
             const double r_sq = r_ij.squaredNorm();
             const double radius_sum = r_i + pt.radius[j];
             if (r_sq >= radius_sum * radius_sum) {
-                if constexpr (kFriction) springs[p].xi.setZero(); // contact lost: erase history
+                if constexpr (kFriction)
+                    springs[p].xi.setZero(); // contact lost: erase history
                 if constexpr (!kScatter) {
                     scratch.pair_force[p].setZero();
                     if constexpr (kFriction) {
@@ -56,7 +63,9 @@ void pair_forces_for_rows(const ContactParams& params, const Mat3& L, const Imag
             g.r = std::sqrt(r_sq);
             g.n = r_ij / g.r;
             g.delta = radius_sum - g.r;
-            g.v_ij = u_i - pt.u[j] + L * r_ij;
+            g.v_ij = u_i - pt.u[j];
+            if (affine)
+                g.v_ij += L * r_ij;
             g.m_eff = m_i * pt.mass[j] / (m_i + pt.mass[j]);
             Vec3 force;
             double energy = 0.5 * params.k_n * g.delta * g.delta;
@@ -97,9 +106,11 @@ void pair_forces_for_rows(const ContactParams& params, const Mat3& L, const Imag
         }
         if constexpr (kScatter) {
             pt_out.force[i] = force_i;
-            if constexpr (kFriction) pt_out.torque[i] = torque_i;
+            if constexpr (kFriction)
+                pt_out.torque[i] = torque_i;
         }
     }
+    block_sums = sums;
 }
 
 void add_block(ForceSums& total, const ForceSums& block) {
@@ -122,12 +133,14 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
     const bool friction = params.frictional();
     const std::size_t n = pt.size();
     const std::size_t n_pairs = pairs.size();
-    if (friction) springs.resize(n_pairs);
+    if (friction)
+        springs.resize(n_pairs);
     const std::size_t block_count = (n + kRowBlock - 1) / kRowBlock;
     scratch.block_sums.assign(block_count, ForceSums{});
     const ImageShifts shifts(cell.h());
     const Mat3& L = cell.velocity_gradient();
-    const bool parallel = static_cast<std::int64_t>(n) >= kMinParallelItems && omp_get_max_threads() > 1;
+    const bool parallel =
+        static_cast<std::int64_t>(n) >= kMinParallelItems && omp_get_max_threads() > 1;
 
     if (!parallel) {
         for (std::size_t i = 0; i < n; ++i) {
@@ -145,7 +158,8 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
                                                   scratch, begin, end, scratch.block_sums[b]);
         }
         if (drag != 0.0)
-            for (std::size_t i = 0; i < n; ++i) pt.force[i] -= drag * pt.u[i];
+            for (std::size_t i = 0; i < n; ++i)
+                pt.force[i] -= drag * pt.u[i];
     } else {
         scratch.pair_force.resize(n_pairs);
         if (friction) {
@@ -160,8 +174,8 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
                 const auto end = std::min(n, begin + kRowBlock);
                 auto& sums = scratch.block_sums[static_cast<std::size_t>(b)];
                 if (friction)
-                    pair_forces_for_rows<true, false>(params, L, shifts, pairs, springs, dt, pt,
-                                                      pt, scratch, begin, end, sums);
+                    pair_forces_for_rows<true, false>(params, L, shifts, pairs, springs, dt, pt, pt,
+                                                      scratch, begin, end, sums);
                 else
                     pair_forces_for_rows<false, false>(params, L, shifts, pairs, springs, dt, pt,
                                                        pt, scratch, begin, end, sums);
@@ -177,13 +191,16 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
                     const auto p =
                         static_cast<std::size_t>(pairs.col_pair[static_cast<std::size_t>(q)]);
                     f -= scratch.pair_force[p];
-                    if (friction) t += scratch.pair_torque_j[p];
+                    if (friction)
+                        t += scratch.pair_torque_j[p];
                 }
                 for (auto p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) {
                     f += scratch.pair_force[static_cast<std::size_t>(p)];
-                    if (friction) t += scratch.pair_torque_i[static_cast<std::size_t>(p)];
+                    if (friction)
+                        t += scratch.pair_torque_i[static_cast<std::size_t>(p)];
                 }
-                if (drag != 0.0) f -= drag * pt.u[i];
+                if (drag != 0.0)
+                    f -= drag * pt.u[i];
                 pt.force[i] = f;
                 pt.torque[i] = t;
             }
@@ -191,30 +208,37 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
     }
 
     ForceSums total;
-    for (const auto& block : scratch.block_sums) add_block(total, block);
+    for (const auto& block : scratch.block_sums)
+        add_block(total, block);
     return total;
 }
 
 std::vector<TangentialSpring> carry_springs(const PairList& old_pairs,
                                             const std::vector<TangentialSpring>& old_springs,
-                                            const PairList& new_pairs) {
+                                            const PairList& new_pairs,
+                                            const std::vector<std::int32_t>& new_to_old) {
     std::vector<TangentialSpring> springs(new_pairs.size());
     if (old_springs.empty() || old_pairs.particle_count() != new_pairs.particle_count())
         return springs;
+    const bool renumbered = !new_to_old.empty();
     const auto n = static_cast<std::int64_t>(new_pairs.particle_count());
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (std::int64_t ii = 0; ii < n; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
-        const auto old_begin = static_cast<std::size_t>(old_pairs.row_start[i]);
-        const auto old_end = static_cast<std::size_t>(old_pairs.row_start[i + 1]);
         for (auto p = static_cast<std::size_t>(new_pairs.row_start[i]);
              p < static_cast<std::size_t>(new_pairs.row_start[i + 1]); ++p) {
-            for (std::size_t q = old_begin; q < old_end; ++q) {
-                if (old_pairs.j[q] == new_pairs.j[p]) {
-                    springs[p] = old_springs[q];
-                    break;
-                }
+            std::int32_t a = static_cast<std::int32_t>(i);
+            std::int32_t b = new_pairs.j[p];
+            if (renumbered) {
+                a = new_to_old[static_cast<std::size_t>(a)];
+                b = new_to_old[static_cast<std::size_t>(b)];
             }
+            // The old list holds the pair under its smaller index; the spring of (j, i) is
+            // minus the spring of (i, j).
+            const double sign = a < b ? 1.0 : -1.0;
+            const std::int64_t q = a < b ? old_pairs.find(a, b) : old_pairs.find(b, a);
+            if (q >= 0)
+                springs[p].xi = sign * old_springs[static_cast<std::size_t>(q)].xi;
         }
     }
     return springs;

@@ -10,15 +10,17 @@
 #include "sim/neighbor_list.hpp"
 #include "sim/particles.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace flowarrest::sim {
 
 struct ForceSums {
-    Mat3 virial = Mat3::Zero();  // sum over contacts of r_ij (x) F_ij (F_ij: force on i), unsymmetrised
-    double potential_energy = 0; // sum of k_n delta^2 / 2 + k_t |xi|^2 / 2
-    long contacts = 0;           // pairs with delta > 0
-    long sliding = 0;            // contacts at the Coulomb cap
+    Mat3 virial =
+        Mat3::Zero(); // sum over contacts of r_ij (x) F_ij (F_ij: force on i), unsymmetrised
+    double potential_energy = 0;  // sum of k_n delta^2 / 2 + k_t |xi|^2 / 2
+    long contacts = 0;            // pairs with delta > 0
+    long sliding = 0;             // contacts at the Coulomb cap
     double max_overlap_ratio = 0; // largest delta / (R_i + R_j)
     int max_overlap_i = -1, max_overlap_j = -1;
 };
@@ -40,9 +42,12 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
                          Particles& particles, ForceScratch& scratch);
 
 // Springs for a new pair list, carried over from the old one by the unordered pair (i, j)
-// (as LAMMPS fix NEIGH_HISTORY); new pairs start with a zero spring.
+// (as LAMMPS fix NEIGH_HISTORY); new pairs start with a zero spring. When the particles were
+// renumbered between the lists, new_to_old[k] is the old index of new particle k (empty: no
+// renumbering).
 std::vector<TangentialSpring> carry_springs(const PairList& old_pairs,
                                             const std::vector<TangentialSpring>& old_springs,
-                                            const PairList& new_pairs);
+                                            const PairList& new_pairs,
+                                            const std::vector<std::int32_t>& new_to_old = {});
 
 } // namespace flowarrest::sim

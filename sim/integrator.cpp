@@ -21,7 +21,8 @@ void kick_particles(Particles& p, const Mat3& L, double dt, bool rotate) {
         } else {
             p.u[i] += (half_dt * p.inv_mass[i]) * p.force[i];
         }
-        if (rotate) p.omega[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
+        if (rotate)
+            p.omega[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
     }
 }
 

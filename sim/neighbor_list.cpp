@@ -15,12 +15,14 @@ std::int64_t PairList::find(std::int32_t i, std::int32_t j_wanted) const {
     const auto begin = static_cast<std::size_t>(row_start[static_cast<std::size_t>(i)]);
     const auto end = static_cast<std::size_t>(row_start[static_cast<std::size_t>(i) + 1]);
     for (std::size_t p = begin; p < end; ++p)
-        if (j[p] == j_wanted) return static_cast<std::int64_t>(p);
+        if (j[p] == j_wanted)
+            return static_cast<std::int64_t>(p);
     return -1;
 }
 
 ImageShifts::ImageShifts(const Mat3& h) {
-    for (int c = 0; c < kImageCount; ++c) shift[c] = h * image_of_code(c).cast<double>();
+    for (int c = 0; c < kImageCount; ++c)
+        shift[c] = h * image_of_code(c).cast<double>();
 }
 
 namespace {
@@ -34,11 +36,33 @@ int axis_bins(int b, int n, int out[3]) {
         out[2] = (b + 1) % n;
         return 3;
     }
-    for (int k = 0; k < n; ++k) out[k] = k;
+    for (int k = 0; k < n; ++k)
+        out[k] = k;
     return n;
 }
 
 } // namespace
+
+std::vector<std::int32_t> spatial_order(const std::vector<Vec3>& s, const Cell& cell,
+                                        double bin_size) {
+    const Vec3 widths = cell.perpendicular_widths();
+    long nb[3];
+    for (int k = 0; k < 3; ++k)
+        nb[k] = std::max(1L, static_cast<long>(widths[k] / bin_size));
+    std::vector<std::pair<long, std::int32_t>> keyed(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        long b[3];
+        for (int k = 0; k < 3; ++k)
+            b[k] =
+                std::clamp(static_cast<long>(s[i][k] * static_cast<double>(nb[k])), 0L, nb[k] - 1);
+        keyed[i] = {(b[2] * nb[1] + b[1]) * nb[0] + b[0], static_cast<std::int32_t>(i)};
+    }
+    std::sort(keyed.begin(), keyed.end()); // (key, index) pairs are distinct: deterministic
+    std::vector<std::int32_t> new_to_old(s.size());
+    for (std::size_t k = 0; k < s.size(); ++k)
+        new_to_old[k] = keyed[k].second;
+    return new_to_old;
+}
 
 void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& radius,
                          const Cell& cell) {
@@ -57,7 +81,8 @@ void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& 
     // Bin k spans 1/n_k of scaled axis k; its real thickness w_k / n_k >= r_list, so a
     // listed pair always sits in the same or adjacent bins.
     int nb[3];
-    for (int k = 0; k < 3; ++k) nb[k] = std::max(1, static_cast<int>(widths[k] / r_list_));
+    for (int k = 0; k < 3; ++k)
+        nb[k] = std::max(1, static_cast<int>(widths[k] / r_list_));
     const int bin_count = nb[0] * nb[1] * nb[2];
 
     bin_of_.resize(n);
@@ -87,10 +112,13 @@ void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& 
     std::vector<std::vector<std::uint8_t>> local_image(static_cast<std::size_t>(thread_count));
     pairs_.row_start.assign(n + 1, 0);
 
-#pragma omp parallel for schedule(dynamic, 1) if (static_cast<std::int64_t>(n) >= kMinParallelItems)
+#pragma omp parallel for schedule(dynamic,                                                         \
+                                  1) if (static_cast <std::int64_t>(n) >= kMinParallelItems)
     for (int t = 0; t < thread_count; ++t) {
-        const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(thread_count);
-        const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(thread_count);
+        const std::size_t begin =
+            n * static_cast<std::size_t>(t) / static_cast<std::size_t>(thread_count);
+        const std::size_t end =
+            n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(thread_count);
         auto& my_j = local_j[static_cast<std::size_t>(t)];
         auto& my_image = local_image[static_cast<std::size_t>(t)];
         for (std::size_t i = begin; i < end; ++i) {
@@ -102,12 +130,13 @@ void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& 
             for (int a = 0; a < m0; ++a)
                 for (int bb = 0; bb < m1; ++bb)
                     for (int c = 0; c < m2; ++c) {
-                        const auto bin = static_cast<std::size_t>((c0[a] * nb[1] + c1[bb]) * nb[2] +
-                                                                  c2[c]);
+                        const auto bin =
+                            static_cast<std::size_t>((c0[a] * nb[1] + c1[bb]) * nb[2] + c2[c]);
                         for (auto q = bin_start_[bin]; q < bin_start_[bin + 1]; ++q) {
-                            const auto jj = static_cast<std::size_t>(bin_members_[
-                                static_cast<std::size_t>(q)]);
-                            if (jj <= i) continue;
+                            const auto jj =
+                                static_cast<std::size_t>(bin_members_[static_cast<std::size_t>(q)]);
+                            if (jj <= i)
+                                continue;
                             Vec3 ds = s[i] - s[jj];
                             Vec3i image;
                             for (int k = 0; k < 3; ++k) {
@@ -130,10 +159,13 @@ void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& 
     pairs_.j.clear();
     pairs_.image.clear();
     for (int t = 0; t < thread_count; ++t) {
-        const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(thread_count);
-        const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(thread_count);
+        const std::size_t begin =
+            n * static_cast<std::size_t>(t) / static_cast<std::size_t>(thread_count);
+        const std::size_t end =
+            n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(thread_count);
         const auto offset = static_cast<std::int32_t>(pairs_.j.size());
-        for (std::size_t i = begin; i < end; ++i) pairs_.row_start[i + 1] += offset;
+        for (std::size_t i = begin; i < end; ++i)
+            pairs_.row_start[i + 1] += offset;
         pairs_.j.insert(pairs_.j.end(), local_j[static_cast<std::size_t>(t)].begin(),
                         local_j[static_cast<std::size_t>(t)].end());
         pairs_.image.insert(pairs_.image.end(), local_image[static_cast<std::size_t>(t)].begin(),
@@ -142,14 +174,17 @@ void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& 
 
     // Transpose by counting sort: for each particle, the pairs where it is j, in pair order.
     pairs_.col_start.assign(n + 1, 0);
-    for (auto jj : pairs_.j) ++pairs_.col_start[static_cast<std::size_t>(jj) + 1];
-    for (std::size_t i = 0; i < n; ++i) pairs_.col_start[i + 1] += pairs_.col_start[i];
+    for (auto jj : pairs_.j)
+        ++pairs_.col_start[static_cast<std::size_t>(jj) + 1];
+    for (std::size_t i = 0; i < n; ++i)
+        pairs_.col_start[i + 1] += pairs_.col_start[i];
     pairs_.col_pair.resize(pairs_.j.size());
     {
         std::vector<std::int32_t> fill(pairs_.col_start.begin(), pairs_.col_start.end() - 1);
         for (std::size_t p = 0; p < pairs_.j.size(); ++p)
-            pairs_.col_pair[static_cast<std::size_t>(
-                fill[static_cast<std::size_t>(pairs_.j[p])]++)] = static_cast<std::int32_t>(p);
+            pairs_
+                .col_pair[static_cast<std::size_t>(fill[static_cast<std::size_t>(pairs_.j[p])]++)] =
+                static_cast<std::int32_t>(p);
     }
 
     s_at_build_ = s;
@@ -158,18 +193,21 @@ void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& 
 }
 
 bool NeighborList::needs_rebuild(const std::vector<Vec3>& s, const Cell& cell) const {
-    if (s.size() != s_at_build_.size()) return true;
+    if (s.size() != s_at_build_.size())
+        return true;
     const Mat3& h = cell.h();
     const double strain = ((h - h_at_build_) * h_inv_at_build_).norm(); // Frobenius >= 2-norm
     const double budget = skin_ - strain * r_list_;
-    if (budget <= 0.0) return true;
+    if (budget <= 0.0)
+        return true;
     const double limit_sq = 0.25 * budget * budget; // 2 |d| > budget  <=>  |d|^2 > budget^2/4
     const auto n = static_cast<std::int64_t>(s.size());
     int exceeded = 0;
 #pragma omp parallel for reduction(| : exceeded) schedule(static) if (n >= kMinParallelItems)
     for (std::int64_t i = 0; i < n; ++i) {
         const auto k = static_cast<std::size_t>(i);
-        if ((h * (s[k] - s_at_build_[k])).squaredNorm() > limit_sq) exceeded |= 1;
+        if ((h * (s[k] - s_at_build_[k])).squaredNorm() > limit_sq)
+            exceeded |= 1;
     }
     return exceeded != 0;
 }

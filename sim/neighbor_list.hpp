@@ -38,6 +38,12 @@ struct ImageShifts {
     explicit ImageShifts(const Mat3& h);
 };
 
+// An order of the particles that visits bins of thickness >= bin_size one after another
+// (stable: ties keep their index order), so that neighbours sit close in memory. Returns
+// new_to_old: position k of the new order holds old particle new_to_old[k].
+std::vector<std::int32_t> spatial_order(const std::vector<Vec3>& s_wrapped, const Cell& cell,
+                                        double bin_size);
+
 class NeighborList {
   public:
     // skin: extra listing distance beyond contact, in d; > 0.

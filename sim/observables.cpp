@@ -6,7 +6,8 @@ namespace flowarrest::sim {
 
 Mat3 kinetic_stress_sum(const Particles& p) {
     Mat3 sum = Mat3::Zero();
-    for (std::size_t i = 0; i < p.size(); ++i) sum.noalias() += p.mass[i] * p.u[i] * p.u[i].transpose();
+    for (std::size_t i = 0; i < p.size(); ++i)
+        sum.noalias() += p.mass[i] * p.u[i] * p.u[i].transpose();
     return sum;
 }
 
@@ -42,7 +43,8 @@ double coordination_number(long contacts, std::size_t n) {
 
 double translational_kinetic_energy(const Particles& p) {
     double e = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) e += 0.5 * p.mass[i] * p.u[i].squaredNorm();
+    for (std::size_t i = 0; i < p.size(); ++i)
+        e += 0.5 * p.mass[i] * p.u[i].squaredNorm();
     return e;
 }
 
@@ -56,7 +58,8 @@ double rotational_kinetic_energy(const Particles& p) {
 Vec3 total_momentum(const Particles& p, const Cell& cell) {
     Vec3 sum = Vec3::Zero();
     const Mat3& L = cell.velocity_gradient();
-    for (std::size_t i = 0; i < p.size(); ++i) sum += p.mass[i] * (p.u[i] + L * p.x[i]);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        sum += p.mass[i] * (p.u[i] + L * p.x[i]);
     return sum;
 }
 

@@ -21,6 +21,8 @@ struct Particles {
 
     std::size_t size() const { return radius.size(); }
     void resize(std::size_t n);
+    // Reorders every array: new particle k is old particle new_to_old[k].
+    void permute(const std::vector<std::int32_t>& new_to_old);
 };
 
 struct PolydispersityParams {

@@ -17,7 +17,8 @@ double cube_edge_for_packing_fraction(const Particles& p, double phi) {
 void random_insertion(Particles& p, const Cell& cell, std::uint64_t seed,
                       long max_attempts_per_particle) {
     const std::size_t n = p.size();
-    if (n == 0) return;
+    if (n == 0)
+        return;
     const double max_diameter = 2.0 * *std::max_element(p.radius.begin(), p.radius.end());
     const Vec3 widths = cell.perpendicular_widths();
     if (!(max_diameter < 0.5 * widths.minCoeff()))
@@ -25,7 +26,8 @@ void random_insertion(Particles& p, const Cell& cell, std::uint64_t seed,
                           std::to_string(widths.minCoeff()) + " must exceed two diameters");
     // Grid of bins at least one diameter thick; a placed sphere is checked against 27 bins.
     int nb[3];
-    for (int k = 0; k < 3; ++k) nb[k] = std::max(1, static_cast<int>(widths[k] / max_diameter));
+    for (int k = 0; k < 3; ++k)
+        nb[k] = std::max(1, static_cast<int>(widths[k] / max_diameter));
     std::vector<std::vector<std::int32_t>> bins(static_cast<std::size_t>(nb[0] * nb[1] * nb[2]));
     auto bin_coord = [&](const Vec3& s, int k) {
         return std::min(nb[k] - 1, static_cast<int>(s[k] * nb[k]));
@@ -44,10 +46,12 @@ void random_insertion(Particles& p, const Cell& cell, std::uint64_t seed,
                         const int c0 = (b[0] + d0 + nb[0]) % nb[0];
                         const int c1 = (b[1] + d1 + nb[1]) % nb[1];
                         const int c2 = (b[2] + d2 + nb[2]) % nb[2];
-                        for (auto j : bins[static_cast<std::size_t>((c0 * nb[1] + c1) * nb[2] + c2)]) {
-                            const double contact = p.radius[i] + p.radius[static_cast<std::size_t>(j)];
-                            if (cell.minimum_image(s, p.s[static_cast<std::size_t>(j)]).squaredNorm() <
-                                contact * contact) {
+                        for (auto j :
+                             bins[static_cast<std::size_t>((c0 * nb[1] + c1) * nb[2] + c2)]) {
+                            const double contact =
+                                p.radius[i] + p.radius[static_cast<std::size_t>(j)];
+                            if (cell.minimum_image(s, p.s[static_cast<std::size_t>(j)])
+                                    .squaredNorm() < contact * contact) {
                                 overlaps = true;
                                 break;
                             }

@@ -6,6 +6,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -23,14 +24,19 @@ std::string problem(const char* name, double value, const char* requirement) {
 
 std::vector<std::string> SimulationParams::validate() const {
     auto problems = contact.validate();
-    if (!(std::isfinite(dt) && dt > 0.0)) problems.push_back(problem("dt", dt, "> 0"));
-    if (!(std::isfinite(skin) && skin > 0.0)) problems.push_back(problem("skin", skin, "> 0"));
-    if (!(std::isfinite(drag) && drag >= 0.0)) problems.push_back(problem("drag", drag, ">= 0"));
+    if (!(std::isfinite(dt) && dt > 0.0))
+        problems.push_back(problem("dt", dt, "> 0"));
+    if (!(std::isfinite(skin) && skin > 0.0))
+        problems.push_back(problem("skin", skin, "> 0"));
+    if (!(std::isfinite(drag) && drag >= 0.0))
+        problems.push_back(problem("drag", drag, ">= 0"));
     if (!(max_overlap_ratio > 0.0 && max_overlap_ratio < 1.0))
         problems.push_back(problem("max_overlap_ratio", max_overlap_ratio, "in (0, 1)"));
+    if (sort_interval < 0)
+        problems.push_back(problem("sort_interval", static_cast<double>(sort_interval), ">= 0"));
     if (finite_check_interval < 1)
-        problems.push_back(problem("finite_check_interval",
-                                   static_cast<double>(finite_check_interval), ">= 1"));
+        problems.push_back(
+            problem("finite_check_interval", static_cast<double>(finite_check_interval), ">= 1"));
     return problems;
 }
 
@@ -39,13 +45,19 @@ Simulation::Simulation(Particles particles, const Cell& cell, const SimulationPa
     : particles_(std::move(particles)), cell_(cell), params_(params), driver_(std::move(driver)),
       neighbors_(params.skin) {
     throw_if_invalid(params_.validate());
-    if (particles_.size() == 0) throw ConfigError("number of particles N must be > 0 (got 0)");
-    if (!driver_) throw ConfigError("a cell driver is required");
+    if (particles_.size() == 0)
+        throw ConfigError("number of particles N must be > 0 (got 0)");
+    if (!driver_)
+        throw ConfigError("a cell driver is required");
+    ids_.resize(particles_.size());
+    for (std::size_t i = 0; i < ids_.size(); ++i)
+        ids_[i] = static_cast<std::int32_t>(i);
     rebuild();
 }
 
 void Simulation::set_driver(std::unique_ptr<CellDriver> driver) {
-    if (!driver) throw ConfigError("a cell driver is required");
+    if (!driver)
+        throw ConfigError("a cell driver is required");
     driver_ = std::move(driver);
 }
 
@@ -59,7 +71,8 @@ void Simulation::set_contact_params(const ContactParams& contact) {
 }
 
 void Simulation::set_drag(double drag) {
-    if (!(std::isfinite(drag) && drag >= 0.0)) throw ConfigError(problem("drag", drag, ">= 0"));
+    if (!(std::isfinite(drag) && drag >= 0.0))
+        throw ConfigError(problem("drag", drag, ">= 0"));
     params_.drag = drag;
 }
 
@@ -72,20 +85,37 @@ void Simulation::rebuild_list(bool force_reduction) {
     if (force_reduction || cell_.needs_reduction()) {
         const Mat3i M = cell_.reduce();
         const Mat3 M_inv = M.cast<double>().inverse(); // exact: M is unit upper-triangular integer
-        for (auto& s : particles_.s) s = M_inv * s;
+        for (auto& s : particles_.s)
+            s = M_inv * s;
         ++reductions_;
     }
     for (auto& s : particles_.s) {
         for (int k = 0; k < 3; ++k) {
             s[k] -= std::floor(s[k]);
-            if (s[k] >= 1.0) s[k] = 0.0; // floor of a tiny negative number rounds up to 1
+            if (s[k] >= 1.0)
+                s[k] = 0.0; // floor of a tiny negative number rounds up to 1
         }
+    }
+    std::vector<std::int32_t> new_to_old;
+    if (params_.sort_interval > 0 &&
+        (last_sort_step_ < 0 || step_ - last_sort_step_ >= params_.sort_interval)) {
+        // Neighbours close in memory: fewer cache misses in the force loop, and threads
+        // that share few cache lines.
+        const double max_radius =
+            *std::max_element(particles_.radius.begin(), particles_.radius.end());
+        new_to_old = spatial_order(particles_.s, cell_, 2.0 * max_radius + params_.skin);
+        particles_.permute(new_to_old);
+        std::vector<std::int32_t> ids(ids_.size());
+        for (std::size_t k = 0; k < ids.size(); ++k)
+            ids[k] = ids_[static_cast<std::size_t>(new_to_old[k])];
+        ids_.swap(ids);
+        last_sort_step_ = step_;
     }
     update_real_positions(particles_, cell_);
     const PairList old_pairs = neighbors_.pairs();
     neighbors_.build(particles_.s, particles_.radius, cell_);
     if (params_.contact.frictional())
-        springs_ = carry_springs(old_pairs, springs_, neighbors_.pairs());
+        springs_ = carry_springs(old_pairs, springs_, neighbors_.pairs(), new_to_old);
     ++rebuilds_;
 }
 
@@ -125,14 +155,16 @@ void Simulation::step() {
     timings_.neighbors += t2 - t1;
     timings_.forces += t3 - t2;
 
-    if (!sums_.virial.allFinite() || step_ % params_.finite_check_interval == 0) check_finite();
+    if (!sums_.virial.allFinite() || step_ % params_.finite_check_interval == 0)
+        check_finite();
 }
 
 void Simulation::check_overlap() const {
     if (sums_.max_overlap_ratio > params_.max_overlap_ratio) {
         std::ostringstream os;
         os << "step " << step_ << ": overlap delta/(R_i+R_j) = " << sums_.max_overlap_ratio
-           << " between particles " << sums_.max_overlap_i << " and " << sums_.max_overlap_j
+           << " between particles " << ids_[static_cast<std::size_t>(sums_.max_overlap_i)]
+           << " and " << ids_[static_cast<std::size_t>(sums_.max_overlap_j)]
            << " exceeds max_overlap_ratio = " << params_.max_overlap_ratio
            << " (blown-up run: reduce dt or the loading rate)";
         throw NumericalError(os.str());
@@ -143,14 +175,19 @@ void Simulation::check_finite() const {
     const auto& p = particles_;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const char* what = nullptr;
-        if (!p.x[i].allFinite()) what = "position";
-        else if (!p.u[i].allFinite()) what = "velocity";
-        else if (!p.force[i].allFinite()) what = "force";
-        else if (!p.omega[i].allFinite()) what = "angular velocity";
-        else if (!p.torque[i].allFinite()) what = "torque";
+        if (!p.x[i].allFinite())
+            what = "position";
+        else if (!p.u[i].allFinite())
+            what = "velocity";
+        else if (!p.force[i].allFinite())
+            what = "force";
+        else if (!p.omega[i].allFinite())
+            what = "angular velocity";
+        else if (!p.torque[i].allFinite())
+            what = "torque";
         if (what)
             throw NumericalError("step " + std::to_string(step_) + ": particle " +
-                                 std::to_string(i) + " has a non-finite " + what +
+                                 std::to_string(ids_[i]) + " has a non-finite " + what +
                                  " (blown-up run)");
     }
     if (!sums_.virial.allFinite())

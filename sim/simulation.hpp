@@ -16,11 +16,14 @@ namespace flowarrest::sim {
 
 struct SimulationParams {
     ContactParams contact;
-    double dt = 0.02;                // time step, tau0 = sqrt(m/k_n); PRL value
-    double skin = 0.2;               // neighbor skin, d: a pair is listed when r < R_i + R_j + skin
-    double drag = 0.0;               // viscous drag F = -drag u, m/tau0; 0 = none
-    double max_overlap_ratio = 0.2;  // delta / (R_i + R_j) above which the run has blown up
+    double dt = 0.02;               // time step, tau0 = sqrt(m/k_n); PRL value
+    double skin = 0.2;              // neighbor skin, d: a pair is listed when r < R_i + R_j + skin
+    double drag = 0.0;              // viscous drag F = -drag u, m/tau0; 0 = none
+    double max_overlap_ratio = 0.2; // delta / (R_i + R_j) above which the run has blown up
     long finite_check_interval = 100; // steps between full scans for non-finite values, >= 1
+    long sort_interval = 1000;        // steps between spatial re-orderings of the particle
+                                      // arrays (done at a list rebuild, as LAMMPS atom_modify
+                                      // sort 1000); 0 = keep the input order
     std::vector<std::string> validate() const;
 };
 
@@ -41,7 +44,8 @@ class Simulation {
     // One velocity-Verlet step. Throws NumericalError (with step and particle) on blow-up.
     void step();
     void run(long steps) {
-        for (long k = 0; k < steps; ++k) step();
+        for (long k = 0; k < steps; ++k)
+            step();
     }
 
     void set_driver(std::unique_ptr<CellDriver> driver);
@@ -55,7 +59,10 @@ class Simulation {
     // by one dt as a step would. For tests and for drivers that need a fresh stress.
     void recompute_forces();
 
+    // Particles in the simulation's internal (spatially sorted) order; ids()[k] is the index
+    // that particle k had in the Particles given to the constructor.
     const Particles& particles() const { return particles_; }
+    const std::vector<std::int32_t>& ids() const { return ids_; }
     Particles& mutable_particles() { return particles_; }
     const Cell& cell() const { return cell_; }
     const SimulationParams& params() const { return params_; }
@@ -79,6 +86,8 @@ class Simulation {
     void check_finite() const;
 
     Particles particles_;
+    std::vector<std::int32_t> ids_;
+    long last_sort_step_ = -1;
     Cell cell_;
     SimulationParams params_;
     std::unique_ptr<CellDriver> driver_;

@@ -40,6 +40,7 @@ Outcome collide(const ContactParams& contact, double dt, const Vec3& normal, con
     params.contact = contact;
     params.dt = dt;
     params.max_overlap_ratio = 0.5;
+    params.sort_interval = 0; // keep the spheres' indices 0 and 1
     Simulation sim(std::move(p), cell, params,
                    std::make_unique<PrescribedDeformation>(PrescribedDeformation::none()));
     long contact_steps = 0;
@@ -64,8 +65,9 @@ Outcome collide(const ContactParams& contact, double dt, const Vec3& normal, con
         }
     }
     const auto& q = sim.particles();
-    return {q.u[0], q.u[1], q.omega[0], q.omega[1], static_cast<double>(contact_steps) * dt,
-            max_ratio, sliding_steps};
+    return {
+        q.u[0],    q.u[1],       q.omega[0], q.omega[1], static_cast<double>(contact_steps) * dt,
+        max_ratio, sliding_steps};
 }
 
 ContactParams damped(double gamma_n) {

@@ -1,9 +1,9 @@
 // Conservation laws of the undamped model in a fixed periodic cell.
+#include "support/scenes.hpp"
+
 #include "sim/cell_driver.hpp"
 #include "sim/observables.hpp"
 #include "sim/simulation.hpp"
-
-#include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -91,8 +91,8 @@ TEST(Conservation, EnergyErrorFallsAsDtSquared) {
     const double e_coarse = max_energy_error(crystal.particles, crystal.cell, 0.04, 400.0);
     const double e_mid = max_energy_error(crystal.particles, crystal.cell, 0.02, 400.0);
     const double e_fine = max_energy_error(crystal.particles, crystal.cell, 0.01, 400.0);
-    std::printf("compressed fcc: max |E - E0| at dt 0.04, 0.02, 0.01 = %.3e %.3e %.3e\n",
-                e_coarse, e_mid, e_fine);
+    std::printf("compressed fcc: max |E - E0| at dt 0.04, 0.02, 0.01 = %.3e %.3e %.3e\n", e_coarse,
+                e_mid, e_fine);
     // Halving dt divides the error by 4 (measured 4.006 and 4.001); 5% allows the next
     // order, (w dt)^2 relative, at dt = 0.04 with the crystal's top frequency w ~ 4.
     EXPECT_NEAR(e_coarse / e_mid, 4.0, 0.2);
@@ -130,7 +130,8 @@ TEST(Conservation, AngularMomentumOfAnIsolatedFrictionalClusterIsConserved) {
         for (int iy = 0; iy < 2; ++iy)
             for (int iz = 0; iz < 2; ++iz, ++k) {
                 const auto i = static_cast<std::size_t>(k);
-                p.s[i] = Vec3(0.5, 0.5, 0.5) + cell.to_scaled(a * Vec3(ix - 0.5, iy - 0.5, iz - 0.5));
+                p.s[i] =
+                    Vec3(0.5, 0.5, 0.5) + cell.to_scaled(a * Vec3(ix - 0.5, iy - 0.5, iz - 0.5));
                 p.u[i] = -0.2 * Vec3(ix - 0.5, iy - 0.5, iz - 0.5) +
                          0.05 * Vec3(std::sin(k), std::cos(2 * k), std::sin(3 * k));
                 p.omega[i] = 0.3 * Vec3(std::cos(k), std::sin(5 * k), std::cos(7 * k));
@@ -143,8 +144,8 @@ TEST(Conservation, AngularMomentumOfAnIsolatedFrictionalClusterIsConserved) {
         double max_error = 0.0;
         for (int step = 0; step < 4000; ++step) {
             sim.step();
-            max_error = std::max(
-                max_error, (total_angular_momentum(sim.particles(), sim.cell()) - l0).norm());
+            max_error = std::max(max_error,
+                                 (total_angular_momentum(sim.particles(), sim.cell()) - l0).norm());
         }
         const double scale = 8 * 20.0 * 0.2; // N m |x| |u|, about the size of each term
         if (arm == TorqueArm::contact_point) {

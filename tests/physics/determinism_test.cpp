@@ -1,8 +1,8 @@
 // A seed gives a bit-identical run, for any number of OpenMP threads.
+#include "support/scenes.hpp"
+
 #include "sim/cell_driver.hpp"
 #include "sim/simulation.hpp"
-
-#include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -25,12 +25,18 @@ Snapshot run_sheared(std::uint64_t seed, int threads) {
     params.contact.mu_s = 0.5;
     // Above kMinParallelItems, so that every loop really runs on `threads` threads.
     auto sim = flowarrest::testing::make_dense(1500, 0.61, seed, params, 1500);
-    sim->set_driver(std::make_unique<PrescribedDeformation>(
-        PrescribedDeformation::simple_shear_xy(0.02)));
+    sim->set_driver(
+        std::make_unique<PrescribedDeformation>(PrescribedDeformation::simple_shear_xy(0.02)));
     sim->run(1000);
-    Snapshot out{sim->particles().s, sim->particles().u, sim->particles().omega,
-                 sim->particles().force, {}, sim->cell().h(), sim->force_sums().virial};
-    for (const auto& sp : sim->springs()) out.springs.push_back(sp.xi);
+    Snapshot out{sim->particles().s,
+                 sim->particles().u,
+                 sim->particles().omega,
+                 sim->particles().force,
+                 {},
+                 sim->cell().h(),
+                 sim->force_sums().virial};
+    for (const auto& sp : sim->springs())
+        out.springs.push_back(sp.xi);
     omp_set_num_threads(omp_get_num_procs());
     return out;
 }

@@ -1,10 +1,10 @@
 // Forces, stress and contacts in strongly skewed cells and through lattice reductions.
+#include "support/reference_forces.hpp"
+#include "support/scenes.hpp"
+
 #include "sim/cell_driver.hpp"
 #include "sim/observables.hpp"
 #include "sim/simulation.hpp"
-
-#include "support/reference_forces.hpp"
-#include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,8 +21,9 @@ std::unique_ptr<CellDriver> shear(double rate) {
     return std::make_unique<PrescribedDeformation>(PrescribedDeformation::simple_shear_xy(rate));
 }
 
-// Contacts (delta > 0) among the listed pairs of a simulation.
-std::set<std::pair<int, int>> contacts_of(const Simulation& sim) {
+// Contacts (delta > 0) among the listed pairs of a simulation, by the simulation's internal
+// indices, or by the input indices (ids) when by_id is set.
+std::set<std::pair<int, int>> contacts_of(const Simulation& sim, bool by_id = false) {
     std::set<std::pair<int, int>> out;
     const auto& pairs = sim.pairs();
     const auto& p = sim.particles();
@@ -32,8 +33,14 @@ std::set<std::pair<int, int>> contacts_of(const Simulation& sim) {
             const auto k = static_cast<std::size_t>(q);
             const auto j = static_cast<std::size_t>(pairs.j[k]);
             const Vec3 r = p.x[i] - p.x[j] - shifts.shift[pairs.image[k]];
-            if (r.norm() < p.radius[i] + p.radius[j])
-                out.insert({static_cast<int>(i), static_cast<int>(j)});
+            if (r.norm() >= p.radius[i] + p.radius[j])
+                continue;
+            int a = static_cast<int>(i), b = static_cast<int>(j);
+            if (by_id) {
+                a = sim.ids()[i];
+                b = sim.ids()[j];
+            }
+            out.insert({std::min(a, b), std::max(a, b)});
         }
     return out;
 }
@@ -64,7 +71,8 @@ TEST(SkewedCell, ForcesTorquesAndStressMatchAllImagesBruteForceFarBeyondHalfTilt
     L(0, 1) = 2e-3;
     L(1, 2) = -1e-3;
     const Cell skewed(h_skewed, L);
-    for (auto& s : p.s) s = M.cast<double>() * s;
+    for (auto& s : p.s)
+        s = M.cast<double>() * s;
     ASSERT_GT(std::abs(skewed.h()(0, 1)), 2.0 * skewed.h()(0, 0));
 
     const auto ref = reference_forces(params.contact, skewed, p, params.dt, 7);
@@ -73,12 +81,14 @@ TEST(SkewedCell, ForcesTorquesAndStressMatchAllImagesBruteForceFarBeyondHalfTilt
     auto driver = std::make_unique<PrescribedDeformation>(L);
     Simulation sim(p, skewed, params, std::move(driver)); // reduces the cell internally
     EXPECT_GE(sim.lattice_reductions(), 1);
-    EXPECT_EQ(contacts_of(sim), ref.contacts);
+    EXPECT_EQ(contacts_of(sim, true), ref.contacts);
     double force_scale = 0.0;
-    for (const auto& f : ref.force) force_scale = std::max(force_scale, f.norm());
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        EXPECT_LT((sim.particles().force[i] - ref.force[i]).norm(), kRelRoundOff * force_scale);
-        EXPECT_LT((sim.particles().torque[i] - ref.torque[i]).norm(), kRelRoundOff * force_scale);
+    for (const auto& f : ref.force)
+        force_scale = std::max(force_scale, f.norm());
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        const auto i = static_cast<std::size_t>(sim.ids()[k]); // the simulation sorts particles
+        EXPECT_LT((sim.particles().force[k] - ref.force[i]).norm(), kRelRoundOff * force_scale);
+        EXPECT_LT((sim.particles().torque[k] - ref.torque[i]).norm(), kRelRoundOff * force_scale);
     }
     EXPECT_LT((sim.force_sums().virial - ref.virial).norm(), kRelRoundOff * ref.virial.norm());
 }
@@ -90,7 +100,8 @@ TEST(SkewedCell, LatticeReductionChangesNoForceStressOrHistory) {
         auto sim = flowarrest::testing::make_dense(200, 0.62, 42, params, 2000);
         sim->set_driver(shear(0.05));
         // Shear until the tilt is just below the flip threshold, with history built up.
-        while (sim->cell().h()(0, 1) < 0.55 * sim->cell().h()(0, 0)) sim->step();
+        while (sim->cell().h()(0, 1) < 0.55 * sim->cell().h()(0, 0))
+            sim->step();
         return sim;
     };
     auto flipped = run_to_tilt();
@@ -103,35 +114,47 @@ TEST(SkewedCell, LatticeReductionChangesNoForceStressOrHistory) {
 
     const auto& a = flipped->particles();
     const auto& b = kept->particles();
+    // The rebuild may re-sort the particles, differently in the two cells: match by id.
+    std::vector<std::size_t> b_index_of_id(b.size());
+    for (std::size_t k = 0; k < b.size(); ++k)
+        b_index_of_id[static_cast<std::size_t>(kept->ids()[k])] = k;
     double scale = 0.0;
-    for (const auto& f : b.force) scale = std::max(scale, f.norm());
+    for (const auto& f : b.force)
+        scale = std::max(scale, f.norm());
     ASSERT_GT(scale, 0.0);
     for (std::size_t i = 0; i < a.size(); ++i) {
-        EXPECT_LT((a.force[i] - b.force[i]).norm(), kRelRoundOff * scale);
-        EXPECT_LT((a.torque[i] - b.torque[i]).norm(), kRelRoundOff * scale);
+        const std::size_t k = b_index_of_id[static_cast<std::size_t>(flipped->ids()[i])];
+        EXPECT_LT((a.force[i] - b.force[k]).norm(), kRelRoundOff * scale);
+        EXPECT_LT((a.torque[i] - b.torque[k]).norm(), kRelRoundOff * scale);
     }
     EXPECT_LT((flipped->stress() - kept->stress()).norm(), kRelRoundOff * kept->stress().norm());
 
-    // Every spring of a contact is carried, keyed by its pair.
-    std::map<std::pair<int, int>, Vec3> springs_kept;
-    const auto& pk = kept->pairs();
-    long nonzero = 0;
-    for (std::size_t i = 0; i + 1 < pk.row_start.size(); ++i)
-        for (auto q = pk.row_start[i]; q < pk.row_start[i + 1]; ++q) {
-            const Vec3& xi = kept->springs()[static_cast<std::size_t>(q)].xi;
-            springs_kept[{static_cast<int>(i), pk.j[static_cast<std::size_t>(q)]}] = xi;
-            nonzero += xi.squaredNorm() > 0.0;
-        }
-    ASSERT_GT(nonzero, 50);
-    const auto& pf = flipped->pairs();
-    for (std::size_t i = 0; i + 1 < pf.row_start.size(); ++i)
-        for (auto q = pf.row_start[i]; q < pf.row_start[i + 1]; ++q) {
-            const Vec3& xi = flipped->springs()[static_cast<std::size_t>(q)].xi;
-            if (xi.squaredNorm() == 0.0) continue;
-            const auto it = springs_kept.find({static_cast<int>(i), pf.j[static_cast<std::size_t>(q)]});
-            ASSERT_NE(it, springs_kept.end());
-            EXPECT_LT((it->second - xi).norm(), kRelRoundOff * xi.norm() + 1e-15);
-        }
+    // Every spring of a contact is carried, keyed by its pair of ids (the spring of (j, i)
+    // is minus that of (i, j)).
+    auto springs_by_id = [](const Simulation& sim) {
+        std::map<std::pair<int, int>, Vec3> out;
+        const auto& pairs = sim.pairs();
+        for (std::size_t i = 0; i + 1 < pairs.row_start.size(); ++i)
+            for (auto q = pairs.row_start[i]; q < pairs.row_start[i + 1]; ++q) {
+                const Vec3& xi = sim.springs()[static_cast<std::size_t>(q)].xi;
+                if (xi.squaredNorm() == 0.0)
+                    continue;
+                const int id_i = sim.ids()[i];
+                const int id_j =
+                    sim.ids()[static_cast<std::size_t>(pairs.j[static_cast<std::size_t>(q)])];
+                out[{std::min(id_i, id_j), std::max(id_i, id_j)}] = id_i < id_j ? xi : Vec3(-xi);
+            }
+        return out;
+    };
+    const auto springs_kept = springs_by_id(*kept);
+    const auto springs_flipped = springs_by_id(*flipped);
+    ASSERT_GT(springs_kept.size(), 50u);
+    ASSERT_EQ(springs_kept.size(), springs_flipped.size());
+    for (const auto& [pair, xi] : springs_flipped) {
+        const auto it = springs_kept.find(pair);
+        ASSERT_NE(it, springs_kept.end());
+        EXPECT_LT((it->second - xi).norm(), kRelRoundOff * xi.norm() + 1e-15);
+    }
 }
 
 TEST(SkewedCell, ContactSetMatchesBruteForceThroughStrainBeyondFifty) {
@@ -147,8 +170,10 @@ TEST(SkewedCell, ContactSetMatchesBruteForceThroughStrainBeyondFifty) {
     long checks = 0;
     for (long k = 1; k <= total_steps; ++k) {
         sim->step();
-        if (k % check_every != 0) continue;
-        const auto ref = reference_forces(params.contact, sim->cell(), sim->particles(), params.dt, 1);
+        if (k % check_every != 0)
+            continue;
+        const auto ref =
+            reference_forces(params.contact, sim->cell(), sim->particles(), params.dt, 1);
         ASSERT_EQ(contacts_of(*sim), ref.contacts) << "step " << k;
         ASSERT_EQ(static_cast<std::size_t>(sim->force_sums().contacts), ref.contacts.size());
         ++checks;
@@ -156,4 +181,42 @@ TEST(SkewedCell, ContactSetMatchesBruteForceThroughStrainBeyondFifty) {
     EXPECT_GE(checks, 25);
     EXPECT_GT(sim->lattice_reductions(), 40); // a flip per unit strain
     EXPECT_GT(sim->neighbor_rebuilds(), 100);
+}
+
+TEST(SkewedCell, SpatialSortingChangesNoForceAndCarriesEverySpring) {
+    // The same sheared frictional run with the particle arrays re-sorted every 50 steps and
+    // never: matched by id, forces and springs agree to round-off amplified over 400 steps.
+    SimulationParams params;
+    params.contact.mu_s = 0.5;
+    auto make = [&](long sort_interval) {
+        SimulationParams p = params;
+        p.sort_interval = sort_interval;
+        auto sim = flowarrest::testing::make_dense(1200, 0.61, 44, p, 1500);
+        sim->set_driver(shear(0.02));
+        sim->run(400);
+        return sim;
+    };
+    const auto sorted = make(50);
+    const auto unsorted = make(0);
+    std::vector<std::size_t> k_of_id(unsorted->particles().size());
+    for (std::size_t k = 0; k < k_of_id.size(); ++k) {
+        ASSERT_EQ(unsorted->ids()[k], static_cast<int>(k)); // never sorted
+        k_of_id[static_cast<std::size_t>(sorted->ids()[k])] = k;
+    }
+    long moved = 0;
+    double scale = 0.0;
+    for (const auto& f : unsorted->particles().force)
+        scale = std::max(scale, f.norm());
+    for (std::size_t i = 0; i < k_of_id.size(); ++i) {
+        const std::size_t k = k_of_id[i];
+        moved += k != i;
+        // Summation order differs between the orders, and a dense flow amplifies it by
+        // e^(lambda t) over t = 8 tau0; 1e-6 of the largest force is far above that and far
+        // below any physical difference (a lost spring changes a force by ~ 10%).
+        EXPECT_LT((sorted->particles().force[k] - unsorted->particles().force[i]).norm(),
+                  1e-6 * scale);
+    }
+    EXPECT_GT(moved, 1000);
+    EXPECT_EQ(sorted->force_sums().contacts, unsorted->force_sums().contacts);
+    EXPECT_EQ(sorted->force_sums().sliding, unsorted->force_sums().sliding);
 }

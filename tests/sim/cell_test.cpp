@@ -1,5 +1,4 @@
 #include "sim/cell.hpp"
-
 #include "sim/errors.hpp"
 #include "sim/random.hpp"
 
@@ -28,7 +27,8 @@ Vec3 brute_minimum_image(const Mat3& h, const Vec3& ds, int range) {
         for (int b = -range; b <= range; ++b)
             for (int c = -range; c <= range; ++c) {
                 const Vec3 r = h * (ds - Vec3(a, b, c));
-                if (r.squaredNorm() < best.squaredNorm()) best = r;
+                if (r.squaredNorm() < best.squaredNorm())
+                    best = r;
             }
     return best;
 }
@@ -60,7 +60,8 @@ TEST(Cell, MinimumImageIsExactWithinHalfTheSmallestWidth) {
             const Vec3 si(uniform01(rng), uniform01(rng), uniform01(rng));
             const Vec3 sj(uniform01(rng), uniform01(rng), uniform01(rng));
             const Vec3 brute = brute_minimum_image(cell.h(), si - sj, 2);
-            if (brute.norm() >= half_width) continue; // rounding promises exactness only here
+            if (brute.norm() >= half_width)
+                continue; // rounding promises exactness only here
             EXPECT_LT((cell.minimum_image(si, sj) - brute).norm(), kRoundOff * 10);
         }
     }

@@ -1,5 +1,4 @@
 #include "sim/contact_model.hpp"
-
 #include "sim/random.hpp"
 
 #include <gtest/gtest.h>
@@ -63,18 +62,20 @@ TEST(ContactModel, CoulombCapHoldsForRandomContactsAndSpringHistories) {
         for (int k = 0; k < 2000; ++k) {
             const ContactGeometry g = random_geometry(rng);
             TangentialSpring spring;
-            spring.xi = 0.2 * Vec3(uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng) - 0.5);
+            spring.xi =
+                0.2 * Vec3(uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng) - 0.5);
             const ContactForce c = contact_force(p, g, spring, 0.02);
             const double f_n = c.force.dot(g.n);
             const Vec3 f_t = c.force - f_n * g.n;
             EXPECT_LE(f_t.norm(), mu * std::abs(f_n) * (1.0 + kRoundOff) + kRoundOff);
             // The spring lies in the tangent plane after every update.
             EXPECT_NEAR(spring.xi.dot(g.n), 0.0, kRoundOff);
-            // At the cap, the stored spring reproduces the capped force: F_t = -k_t xi - m g_t v_tr.
+            // At the cap, the stored spring reproduces the capped force: F_t = -k_t xi - m g_t
+            // v_tr.
             if (c.sliding) {
                 const double v_n = g.v_ij.dot(g.n);
-                const Vec3 v_tr = g.v_ij - v_n * g.n +
-                                  g.n.cross(c.arm_i * g.omega_i + c.arm_j * g.omega_j);
+                const Vec3 v_tr =
+                    g.v_ij - v_n * g.n + g.n.cross(c.arm_i * g.omega_i + c.arm_j * g.omega_j);
                 const Vec3 f_from_spring = -p.k_t * spring.xi - g.m_eff * p.gamma_t * v_tr;
                 EXPECT_LT((f_from_spring - f_t).norm(), 1e-12);
             }

@@ -1,9 +1,8 @@
-#include "sim/neighbor_list.hpp"
+#include "support/scenes.hpp"
 
 #include "sim/errors.hpp"
+#include "sim/neighbor_list.hpp"
 #include "sim/preparation.hpp"
-
-#include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,7 +22,8 @@ std::set<std::pair<int, int>> listed(const PairList& pairs) {
 
 std::vector<Vec3> wrapped(std::vector<Vec3> s) {
     for (auto& v : s)
-        for (int k = 0; k < 3; ++k) v[k] -= std::floor(v[k]);
+        for (int k = 0; k < 3; ++k)
+            v[k] -= std::floor(v[k]);
     return s;
 }
 
@@ -62,7 +62,8 @@ TEST(NeighborList, ImagesReproduceTheMinimumImageVector) {
     for (std::size_t i = 0; i < s.size(); ++i)
         for (auto p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) {
             const auto j = static_cast<std::size_t>(pairs.j[static_cast<std::size_t>(p)]);
-            const Vec3 r = gas.cell.h() * (s[i] - s[j]) - shifts.shift[pairs.image[static_cast<std::size_t>(p)]];
+            const Vec3 r = gas.cell.h() * (s[i] - s[j]) -
+                           shifts.shift[pairs.image[static_cast<std::size_t>(p)]];
             EXPECT_LT((r - gas.cell.minimum_image(s[i], s[j])).norm(), 1e-12);
         }
 }
@@ -79,7 +80,8 @@ TEST(NeighborList, TransposeListsEveryPairOnceUnderItsSecondParticle) {
             EXPECT_EQ(pairs.j[p], static_cast<int>(j));
             ++seen[p];
         }
-    for (int count : seen) EXPECT_EQ(count, 1);
+    for (int count : seen)
+        EXPECT_EQ(count, 1);
     ASSERT_GT(pairs.size(), 0u);
     EXPECT_EQ(pairs.find(0, 0), -1);
 }

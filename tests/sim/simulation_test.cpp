@@ -1,10 +1,9 @@
-#include "sim/simulation.hpp"
+#include "support/scenes.hpp"
 
 #include "sim/cell_driver.hpp"
 #include "sim/errors.hpp"
 #include "sim/observables.hpp"
-
-#include "support/scenes.hpp"
+#include "sim/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -68,7 +67,8 @@ TEST(Simulation, FrictionlessSceneKeepsNoHistoryAndNoSpin) {
     EXPECT_TRUE(sim.springs().empty());
     EXPECT_GT(sim.force_sums().contacts, 0);
     EXPECT_EQ(sim.particles().omega, spins); // no torque, no rotation integrated
-    for (const auto& t : sim.particles().torque) EXPECT_EQ(t, Vec3::Zero());
+    for (const auto& t : sim.particles().torque)
+        EXPECT_EQ(t, Vec3::Zero());
 }
 
 TEST(Simulation, FrictionalSceneKeepsOneSpringPerListedPair) {
@@ -114,9 +114,9 @@ TEST(Simulation, NonFiniteVelocityIsDetectedAtTheNextCheck) {
 
 TEST(Simulation, ConstantShearRateGivesTheShearRateInvariant) {
     auto gas = flowarrest::testing::make_gas(100, 0.1, 6, 0.0);
-    Simulation sim(gas.particles, gas.cell, SimulationParams{},
-                   std::make_unique<PrescribedDeformation>(
-                       PrescribedDeformation::simple_shear_xy(1e-3)));
+    Simulation sim(
+        gas.particles, gas.cell, SimulationParams{},
+        std::make_unique<PrescribedDeformation>(PrescribedDeformation::simple_shear_xy(1e-3)));
     sim.run(100);
     const Mat3& L = sim.cell().velocity_gradient();
     EXPECT_NEAR(shear_rate_invariant(L), 1e-3, 1e-18);
@@ -131,8 +131,9 @@ TEST(Simulation, AffineCompressionReachesTheTargetPackingFraction) {
     params.contact.mu_s = 0.0;
     const long steps = 2000;
     const double rate = std::log(0.5 / 0.1) / (3.0 * steps * params.dt);
-    Simulation sim(gas.particles, gas.cell, params,
-                   std::make_unique<PrescribedDeformation>(PrescribedDeformation::isotropic(-rate)));
+    Simulation sim(
+        gas.particles, gas.cell, params,
+        std::make_unique<PrescribedDeformation>(PrescribedDeformation::isotropic(-rate)));
     sim.run(steps);
     // Fourth-order exponential: relative error per step (rate dt)^5/120, negligible; what
     // remains is round-off accumulated over 2000 products.

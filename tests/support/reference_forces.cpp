@@ -6,8 +6,8 @@ namespace flowarrest::testing {
 
 using namespace sim;
 
-ReferenceForces reference_forces(const ContactParams& params, const Cell& cell,
-                                 const Particles& p, double dt, int image_range) {
+ReferenceForces reference_forces(const ContactParams& params, const Cell& cell, const Particles& p,
+                                 double dt, int image_range) {
     const std::size_t n = p.size();
     ReferenceForces out;
     out.force.assign(n, Vec3::Zero());
@@ -22,7 +22,8 @@ ReferenceForces reference_forces(const ContactParams& params, const Cell& cell,
                         const Vec3 r_ij = h * (p.s[i] - p.s[j] - Vec3(a, b, c));
                         const double r = r_ij.norm();
                         const double radius_sum = p.radius[i] + p.radius[j];
-                        if (r >= radius_sum) continue;
+                        if (r >= radius_sum)
+                            continue;
                         ContactGeometry g;
                         g.r = r;
                         g.n = r_ij / r;

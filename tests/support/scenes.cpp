@@ -30,7 +30,8 @@ GasScene make_gas(long n, double phi, std::uint64_t seed, double v_rms, double s
         mean += p.mass[i] * p.u[i];
         mass += p.mass[i];
     }
-    for (auto& u : p.u) u -= mean / mass; // zero total momentum
+    for (auto& u : p.u)
+        u -= mean / mass; // zero total momentum
     return {std::move(p), cell};
 }
 
