@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 using namespace flowarrest::sim;
@@ -98,6 +99,8 @@ TEST(Collision, HeadOnRestitutionAndDurationMatchTheDampedOscillator) {
         const double e_measured = (o.u0 - o.u1).dot(normal) / 0.1;
         const double t_c = analytic_duration(1.0, 0.5, gamma_n);
         const double e_expected = std::exp(-0.5 * gamma_n * t_c);
+        std::printf("gamma_n %.4f: e_n %.6f (analytic %.6f), t_c %.5f (analytic %.5f)\n", gamma_n,
+                    e_measured, e_expected, o.contact_time, t_c);
         EXPECT_NEAR(e_measured, e_expected, 10 * dt) << "gamma_n " << gamma_n;
         EXPECT_NEAR(o.contact_time, t_c, 10 * dt) << "gamma_n " << gamma_n;
         // Momentum is exchanged symmetrically: the centre of mass stays at rest.
@@ -107,10 +110,11 @@ TEST(Collision, HeadOnRestitutionAndDurationMatchTheDampedOscillator) {
 
 TEST(Collision, PaperTimeStepGivesRestitutionWithinOnePercent) {
     // At the PRL's dt = 0.02 (about 110 steps per contact of two mean spheres) the O(dt)
-    // error of e_n stays below 1% for the default gamma_n; measured 0.2% (docs/core.md).
+    // error of e_n stays below 1% for the default gamma_n; measured 0.018% (docs/testing.md).
     const double gamma_n = 0.1118;
     const Outcome o = collide(damped(gamma_n), 0.02, Vec3(1, 0, 0), Vec3(-0.1, 0, 0));
     const double e_expected = std::exp(-0.5 * gamma_n * analytic_duration(1.0, 0.5, gamma_n));
+    std::printf("dt 0.02: e_n %.6f (analytic %.6f)\n", (o.u0.x() - o.u1.x()) / 0.1, e_expected);
     EXPECT_NEAR((o.u0.x() - o.u1.x()) / 0.1, e_expected, 0.01 * e_expected);
 }
 
