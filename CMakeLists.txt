@@ -18,6 +18,8 @@ option(FLOWARREST_NATIVE "Optimise for the build machine (-march=native)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(GSL REQUIRED)
+find_package(NLopt REQUIRED)
 
 # One place for warnings; every project target links it.
 add_library(flowarrest_warnings INTERFACE)
@@ -36,6 +38,7 @@ target_compile_options(flowarrest_optimise INTERFACE
 configure_file(sim/version.hpp.in ${CMAKE_BINARY_DIR}/generated/sim/version.hpp @ONLY)
 
 add_subdirectory(sim)
+add_subdirectory(analysis)
 add_subdirectory(bench)
 
 include(CTest)

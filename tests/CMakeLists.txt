@@ -25,3 +25,18 @@ foreach(t collision conservation skewed_cell determinism)
     flowarrest_test(${t}_test physics/${t}_test.cpp)
     target_link_libraries(${t}_test PRIVATE flowarrest_test_support)
 endforeach()
+
+# Statistics: the analysis library alone (it does not depend on the simulation).
+function(flowarrest_analysis_test name)
+    add_executable(${name} analysis/${name}.cpp)
+    target_link_libraries(${name} PRIVATE flowarrest::analysis GTest::gtest GTest::gtest_main
+        OpenMP::OpenMP_CXX flowarrest_warnings flowarrest_optimise)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${name} PRIVATE
+        FLOWARREST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+        PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+endfunction()
+foreach(t lognormal_test survival_test bootstrap_test)
+    flowarrest_analysis_test(${t})
+endforeach()

@@ -1,0 +1,14 @@
+add_library(flowarrest_analysis SHARED
+    fit_status.cpp
+    lognormal.cpp
+    survival.cpp
+    bootstrap.cpp
+    gsl_support.cpp
+)
+add_library(flowarrest::analysis ALIAS flowarrest_analysis)
+target_include_directories(flowarrest_analysis PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
+# GSL and NLopt stay inside the .cpp files; no third-party type appears in the headers.
+target_link_libraries(flowarrest_analysis
+    PRIVATE GSL::gsl OpenMP::OpenMP_CXX flowarrest_warnings flowarrest_optimise)

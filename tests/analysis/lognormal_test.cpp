@@ -1,0 +1,162 @@
+#include "support/tsv.hpp"
+
+#include "analysis/lognormal.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+using namespace flowarrest::analysis;
+using flowarrest::testing::data_path;
+using flowarrest::testing::read_tsv;
+
+namespace {
+// Closed form: sums of logs in double precision, ~n ulps.
+constexpr double kClosedFormTol = 1e-12;
+// Against scipy (Nelder-Mead then BFGS at gtol 1e-11 on the same likelihood): the issue's
+// bound, 1e-6 relative; both optima agree far better than that in practice.
+constexpr double kReferenceTol = 1e-6;
+
+double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1.0); }
+
+std::vector<std::uint8_t> flags(const std::vector<double>& v) {
+    std::vector<std::uint8_t> out;
+    for (double x : v)
+        out.push_back(static_cast<std::uint8_t>(x != 0.0));
+    return out;
+}
+} // namespace
+
+TEST(Lognormal, UncensoredFitIsTheClosedForm) {
+    std::mt19937_64 rng(3);
+    std::lognormal_distribution<double> dist(4.0, 1.5);
+    std::vector<double> t(500);
+    for (auto& v : t)
+        v = dist(rng);
+    double sum = 0, sq = 0;
+    for (double v : t)
+        sum += std::log(v);
+    const double m = sum / 500.0;
+    for (double v : t)
+        sq += (std::log(v) - m) * (std::log(v) - m);
+    const double s = std::sqrt(sq / 500.0);
+    const LognormalFit fit = fit_lognormal_censored(t);
+    ASSERT_TRUE(fit.ok()) << fit.message;
+    EXPECT_LT(rel(fit.m, m), kClosedFormTol);
+    EXPECT_LT(rel(fit.s, s), kClosedFormTol);
+    EXPECT_LT(rel(fit.se_m, s / std::sqrt(500.0)), kClosedFormTol);
+    EXPECT_LT(rel(fit.median, std::exp(m)), kClosedFormTol);
+    EXPECT_LT(rel(fit.mean, std::exp(m + 0.5 * s * s)), kClosedFormTol);
+    // All-ones flags are the same as no flags.
+    const std::vector<std::uint8_t> all(t.size(), 1);
+    EXPECT_EQ(fit_lognormal_censored(t, all).m, fit.m);
+}
+
+TEST(Lognormal, CensoredFitMatchesScipyReference) {
+    for (const char* name :
+         {"lognormal_half_censored", "lognormal_mostly_censored", "lognormal_light_censoring"}) {
+        const auto data = read_tsv(data_path(std::string(name) + ".tsv"));
+        const auto ref = read_tsv(data_path(std::string(name) + ".ref.tsv"));
+        const auto t = data.column("t");
+        const auto arrested = flags(data.column("arrested"));
+        const LognormalFit fit = fit_lognormal_censored(t, arrested);
+        ASSERT_TRUE(fit.ok()) << name << ": " << fit.message;
+        EXPECT_LT(rel(fit.m, ref.column("m")[0]), kReferenceTol) << name;
+        EXPECT_LT(rel(fit.s, ref.column("s")[0]), kReferenceTol) << name;
+        EXPECT_LT(rel(fit.log_likelihood, ref.column("log_likelihood")[0]), kReferenceTol) << name;
+        EXPECT_GT(fit.n - fit.n_arrested, 0) << name;
+    }
+}
+
+TEST(Lognormal, CensoredOptimumHasZeroGradientAndBeatsNeighbours) {
+    const auto data = read_tsv(data_path("lognormal_half_censored.tsv"));
+    const auto t = data.column("t");
+    const auto arrested = flags(data.column("arrested"));
+    const LognormalFit fit = fit_lognormal_censored(t, arrested);
+    ASSERT_TRUE(fit.ok());
+    const double h = 1e-4;
+    for (double dm : {-h, h})
+        EXPECT_LT(lognormal_log_likelihood(t, arrested, fit.m + dm, fit.s), fit.log_likelihood);
+    for (double ds : {-h, h})
+        EXPECT_LT(lognormal_log_likelihood(t, arrested, fit.m, fit.s + ds), fit.log_likelihood);
+}
+
+TEST(Lognormal, StandardErrorsCoverTheTruthAtTheNominalRate) {
+    // 400 synthetic censored samples with known (m, s): m_hat +- 1.96 se should cover m in
+    // 95% of them; binomial sd sqrt(.95 .05 / 400) = 1.1%, so [0.90, 0.99] is z > 4.
+    std::mt19937_64 rng(11);
+    std::lognormal_distribution<double> dist(2.0, 0.7);
+    int covered_m = 0, covered_s = 0;
+    const int trials = 400;
+    for (int k = 0; k < trials; ++k) {
+        std::vector<double> t(100);
+        std::vector<std::uint8_t> a(100);
+        for (std::size_t i = 0; i < t.size(); ++i) {
+            const double v = dist(rng);
+            a[i] = v < 12.0;
+            t[i] = a[i] ? v : 12.0; // t_max = 12: about 15% censored
+        }
+        const LognormalFit fit = fit_lognormal_censored(t, a);
+        ASSERT_TRUE(fit.ok()) << fit.message;
+        covered_m += std::abs(fit.m - 2.0) < 1.96 * fit.se_m;
+        covered_s += std::abs(fit.s - 0.7) < 1.96 * fit.se_s;
+    }
+    EXPECT_GT(covered_m, 0.90 * trials);
+    EXPECT_LT(covered_m, 0.99 * trials);
+    EXPECT_GT(covered_s, 0.90 * trials);
+    EXPECT_LT(covered_s, 0.99 * trials);
+}
+
+TEST(Lognormal, ExtremesGiveAnAnswerOrAClearStatusNeverNaN) {
+    auto finite = [](const LognormalFit& f) {
+        return std::isfinite(f.m) && std::isfinite(f.s) && std::isfinite(f.se_m) &&
+               std::isfinite(f.se_s) && std::isfinite(f.log_likelihood);
+    };
+    // n = 1 and all equal: s = 0 is degenerate.
+    const std::vector<double> one{5.0};
+    EXPECT_EQ(fit_lognormal_censored(one).status, FitStatus::degenerate);
+    const std::vector<double> equal{3.0, 3.0, 3.0};
+    const auto eq = fit_lognormal_censored(equal);
+    EXPECT_EQ(eq.status, FitStatus::degenerate);
+    EXPECT_TRUE(finite(eq));
+    // n = 2 distinct: defined.
+    const std::vector<double> two{1.0, 100.0};
+    const auto fit2 = fit_lognormal_censored(two);
+    ASSERT_TRUE(fit2.ok());
+    EXPECT_NEAR(fit2.s, 0.5 * std::log(100.0), 1e-12);
+    // Twelve decades.
+    std::vector<double> wide;
+    for (int k = 0; k <= 12; ++k)
+        wide.push_back(std::pow(10.0, k));
+    const auto fw = fit_lognormal_censored(wide);
+    ASSERT_TRUE(fw.ok());
+    EXPECT_TRUE(finite(fw));
+    EXPECT_NEAR(fw.m, 6.0 * std::log(10.0), 1e-12);
+    // Everything censored: no MLE.
+    const std::vector<std::uint8_t> none{0, 0, 0};
+    EXPECT_EQ(fit_lognormal_censored(equal, none).status, FitStatus::degenerate);
+    // Everything censored but one: finite answer or a clear degenerate status.
+    const std::vector<double> t4{2.0, 10.0, 10.0, 10.0};
+    const std::vector<std::uint8_t> a4{1, 0, 0, 0};
+    const auto f4 = fit_lognormal_censored(t4, a4);
+    EXPECT_TRUE(f4.ok() || f4.status == FitStatus::degenerate) << f4.message;
+    EXPECT_TRUE(finite(f4));
+    EXPECT_FALSE(f4.message.empty());
+}
+
+TEST(Lognormal, BadInputNamesTheEntry) {
+    const std::vector<double> bad{1.0, -2.0, 3.0};
+    const auto f = fit_lognormal_censored(bad);
+    EXPECT_EQ(f.status, FitStatus::invalid_input);
+    EXPECT_NE(f.message.find("time 2"), std::string::npos) << f.message;
+    const std::vector<double> nan{1.0, std::numeric_limits<double>::quiet_NaN()};
+    EXPECT_EQ(fit_lognormal_censored(nan).status, FitStatus::invalid_input);
+    const std::vector<double> zero{0.0, 1.0};
+    EXPECT_EQ(fit_lognormal_censored(zero).status, FitStatus::invalid_input);
+    EXPECT_EQ(fit_lognormal_censored(std::vector<double>{}).status, FitStatus::invalid_input);
+    const std::vector<std::uint8_t> short_flags{1};
+    EXPECT_EQ(fit_lognormal_censored(std::vector<double>{1.0, 2.0}, short_flags).status,
+              FitStatus::invalid_input);
+}

@@ -1,0 +1,53 @@
+#pragma once
+// Minimal reader for the reference TSV files in tests/data (header line, then rows).
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace flowarrest::testing {
+
+struct Table {
+    std::vector<std::string> header;
+    std::vector<std::vector<std::string>> rows;
+    std::vector<double> column(const std::string& name) const {
+        for (std::size_t c = 0; c < header.size(); ++c)
+            if (header[c] == name) {
+                std::vector<double> out;
+                for (const auto& r : rows)
+                    out.push_back(std::stod(r[c]));
+                return out;
+            }
+        throw std::runtime_error("no column " + name);
+    }
+};
+
+inline Table read_tsv(const std::string& path) {
+    std::ifstream in(path);
+    if (!in)
+        throw std::runtime_error("cannot open " + path);
+    Table table;
+    std::string line;
+    auto split = [](const std::string& s) {
+        std::vector<std::string> out;
+        std::stringstream ss(s);
+        std::string field;
+        while (std::getline(ss, field, '\t'))
+            out.push_back(field);
+        return out;
+    };
+    std::getline(in, line);
+    table.header = split(line);
+    while (std::getline(in, line))
+        if (!line.empty())
+            table.rows.push_back(split(line));
+    return table;
+}
+
+inline std::string data_path(const std::string& name) {
+    return std::string(FLOWARREST_TEST_DATA_DIR) + "/" + name;
+}
+
+} // namespace flowarrest::testing
