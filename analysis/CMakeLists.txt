@@ -3,6 +3,7 @@ add_library(flowarrest_analysis SHARED
     lognormal.cpp
     survival.cpp
     bootstrap.cpp
+    divergence_fit.cpp
     gsl_support.cpp
 )
 add_library(flowarrest::analysis ALIAS flowarrest_analysis)
@@ -11,4 +12,4 @@ target_include_directories(flowarrest_analysis PUBLIC
     $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
 # GSL and NLopt stay inside the .cpp files; no third-party type appears in the headers.
 target_link_libraries(flowarrest_analysis
-    PRIVATE GSL::gsl OpenMP::OpenMP_CXX flowarrest_warnings flowarrest_optimise)
+    PRIVATE GSL::gsl NLopt::nlopt OpenMP::OpenMP_CXX flowarrest_warnings flowarrest_optimise)

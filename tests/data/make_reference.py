@@ -69,3 +69,33 @@ for stat_name, fn in (("mean", np.mean), ("delta", delta)):
         rows.append((stat_name, method, float(res.confidence_interval.low),
                      float(res.confidence_interval.high), float(res.standard_error)))
 write("bootstrap_sample.ref.tsv", ["statistic", "method", "low", "high", "standard_error"], rows)
+
+# Divergence fit reference: scipy.optimize.least_squares on synthetic points of
+# tbar = t0 + A (mu_c - mu)^-alpha with 5% multiplicative noise and 95% intervals.
+mu = np.array([0.30, 0.315, 0.325, 0.333, 0.339, 0.343, 0.346, 0.348])
+mu_c, alpha, t0, A = 0.35, 1.3, 500.0, 2.0
+clean = t0 + A * (mu_c - mu) ** (-alpha)
+tbar = clean * np.exp(rng.normal(0.0, 0.05, mu.size))
+half = 1.96 * 0.05
+lo, hi = tbar * np.exp(-half), tbar * np.exp(half)
+write("divergence_points.tsv", ["mu", "tbar", "tbar_lo", "tbar_hi"],
+      [tuple(map(float, r)) for r in zip(mu, tbar, lo, hi)])
+z = stats.norm.ppf(0.975)
+rows = []
+for mode in ("relative", "linear"):
+    sig = (np.log(hi) - np.log(lo)) / (2 * z) if mode == "relative" else (hi - lo) / (2 * z)
+
+    def res(p):
+        mc, al, la, t = p
+        f = t + np.exp(la) * (mc - mu) ** (-al)
+        return (np.log(f) - np.log(tbar)) / sig if mode == "relative" else (f - tbar) / sig
+
+    r = optimize.least_squares(res, [0.3505, 1.2, np.log(2.5), 400.0], method="trf",
+                               bounds=([mu.max() + 1e-9, 1e-8, -700, 0.0], [1.0, 20.0, 700, tbar.min()]),
+                               xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=100000)
+    # Polish with MINPACK's Levenberg-Marquardt (unbounded; the optimum is interior).
+    r = optimize.least_squares(res, r.x, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15,
+                               max_nfev=100000)
+    rows.append((mode, float(r.x[0]), float(r.x[1]), float(r.x[3]), float(np.exp(r.x[2])),
+                 float(2 * r.cost)))
+write("divergence_points.ref.tsv", ["residuals", "mu_c", "alpha", "t0", "A", "chi2"], rows)

@@ -1,0 +1,52 @@
+#pragma once
+// Power-law divergence of the mean arrest time, tbar_c - t_0 = A (mu_c - mu)^(-alpha)
+// (the paper's Eq. 1), fitted the paper's way: a bounded trust-region minimisation (NLopt
+// BOBYQA) followed by a Levenberg-Marquardt polish (GSL multifit_nlinear).
+#include "analysis/fit_status.hpp"
+
+#include <span>
+#include <string>
+
+namespace flowarrest::analysis {
+
+enum class DivergenceResiduals {
+    relative, // (ln model - ln tbar) / sigma_ln: every decade of tbar counts alike (default)
+    linear,   // (model - tbar) / sigma: dominated by the largest tbar, nearest mu_c
+};
+const char* to_string(DivergenceResiduals r);
+
+struct DivergenceOptions {
+    DivergenceResiduals residuals = DivergenceResiduals::relative;
+    bool fix_t0 = false; // hold t_0 at t0_value instead of fitting it
+    double t0_value = 0.0;
+    double confidence = 0.95; // level of the (tbar_lo, tbar_hi) intervals that set the weights
+    double alpha_max = 20.0;  // upper bound of alpha (lower bound 0)
+};
+
+struct DivergenceFit {
+    double mu_c = 0, alpha = 0, t0 = 0, A = 0;
+    // Standard errors: from the Jacobian at the optimum; scaled by the reduced chi^2 when no
+    // intervals were given (unknown scale of errors), absolute when they were.
+    double se_mu_c = 0, se_alpha = 0, se_t0 = 0, se_A = 0;
+    bool std_errors_defined = false; // false when no degree of freedom is left
+    double chi2 = 0, reduced_chi2 = 0;
+    int dof = 0;
+    bool weighted = false;
+    DivergenceResiduals residuals = DivergenceResiduals::relative;
+    int evaluations_trust_region = 0, iterations_lm = 0;
+    FitStatus status = FitStatus::invalid_input;
+    std::string message;
+    bool ok() const { return status == FitStatus::ok; }
+};
+
+// mu: stress ratios, all distinct; tbar: mean arrest times > 0; tbar_lo, tbar_hi: optional
+// confidence limits (both or neither), lo < tbar < hi.
+DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double> tbar,
+                             std::span<const double> tbar_lo = {},
+                             std::span<const double> tbar_hi = {},
+                             const DivergenceOptions& options = {});
+
+// The model itself, for plotting and tests.
+double divergence_model(double mu, double mu_c, double alpha, double t0, double A);
+
+} // namespace flowarrest::analysis
