@@ -4,6 +4,7 @@ add_library(flowarrest_analysis SHARED
     survival.cpp
     bootstrap.cpp
     divergence_fit.cpp
+    model_comparison.cpp
     gsl_support.cpp
 )
 add_library(flowarrest::analysis ALIAS flowarrest_analysis)

@@ -37,6 +37,7 @@ function(flowarrest_analysis_test name)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
         PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endfunction()
-foreach(t lognormal_test survival_test bootstrap_test divergence_fit_test)
+foreach(t lognormal_test survival_test bootstrap_test divergence_fit_test
+        model_comparison_test)
     flowarrest_analysis_test(${t})
 endforeach()

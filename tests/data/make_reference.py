@@ -7,7 +7,7 @@ Writes, for each case: <case>.tsv (columns t, arrested) and <case>.ref.tsv (expe
 """
 import sys, os
 import numpy as np
-from scipy import stats, optimize
+from scipy import stats, optimize, special
 
 out = sys.argv[1] if len(sys.argv) > 1 else "."
 rng = np.random.default_rng(20261213)
@@ -99,3 +99,57 @@ for mode in ("relative", "linear"):
     rows.append((mode, float(r.x[0]), float(r.x[1]), float(r.x[3]), float(np.exp(r.x[2])),
                  float(2 * r.cost)))
 write("divergence_points.ref.tsv", ["residuals", "mu_c", "alpha", "t0", "A", "chi2"], rows)
+
+# Model comparison reference: each law fitted by scipy on t >= x_min, truncated at x_min,
+# censored through logsf; Vuong's ratio from the pointwise log-likelihoods.
+t = rng.lognormal(4.0, 1.0, 300)
+t_max = float(np.quantile(t, 0.9))
+arrested = (t <= t_max).astype(int)
+t_obs = np.where(arrested == 1, t, t_max)
+write("comparison_sample.tsv", ["t", "arrested"], zip(map(float, t_obs), arrested))
+
+
+def fit_truncated(dist_logpdf, dist_logsf, start, x, ev, xmin):
+    def pointwise(p):
+        return np.where(ev, dist_logpdf(x, p), dist_logsf(x, p)) - dist_logsf(np.array([xmin]), p)[0]
+
+    def nll(p):
+        v = -np.sum(pointwise(p))
+        return v if np.isfinite(v) else 1e300
+
+    r = optimize.minimize(nll, start, method="Nelder-Mead",
+                          options={"xatol": 1e-12, "fatol": 1e-13, "maxiter": 40000, "maxfev": 80000})
+    r = optimize.minimize(nll, r.x, method="Nelder-Mead",
+                          options={"xatol": 1e-13, "fatol": 1e-14, "maxiter": 40000, "maxfev": 80000})
+    return r.x, pointwise(r.x)
+
+
+rows = []
+for label, xmin in (("min", float(t_obs.min())), ("q20", float(np.quantile(t_obs, 0.2)))):
+    keep = t_obs >= xmin
+    x, ev = t_obs[keep], arrested[keep] == 1
+    ln_p, ln_pw = fit_truncated(lambda x, p: stats.lognorm.logpdf(x, np.exp(p[1]), scale=np.exp(p[0])),
+                                lambda x, p: stats.lognorm.logsf(x, np.exp(p[1]), scale=np.exp(p[0])),
+                                [np.log(x).mean(), np.log(np.log(x).std())], x, ev, xmin)
+    ex_p, ex_pw = fit_truncated(lambda x, p: stats.expon.logpdf(x, scale=np.exp(-p[0])),
+                                lambda x, p: stats.expon.logsf(x, scale=np.exp(-p[0])),
+                                [-np.log(x.mean())], x, ev, xmin)
+    pl_p, pl_pw = fit_truncated(lambda x, p: stats.pareto.logpdf(x, np.exp(p[0]), scale=xmin),
+                                lambda x, p: stats.pareto.logsf(x, np.exp(p[0]), scale=xmin),
+                                [0.0], x, ev, xmin)
+    we_p, we_pw = fit_truncated(lambda x, p: stats.weibull_min.logpdf(x, np.exp(p[0]), scale=np.exp(p[1])),
+                                lambda x, p: stats.weibull_min.logsf(x, np.exp(p[0]), scale=np.exp(p[1])),
+                                [0.0, np.log(x.mean())], x, ev, xmin)
+    n = x.size
+    for name, params, pw in (("lognormal", (ln_p[0], np.exp(ln_p[1])), ln_pw),
+                             ("exponential", (np.exp(ex_p[0]),), ex_pw),
+                             ("power_law", (1.0 + np.exp(pl_p[0]),), pl_pw),
+                             ("stretched_exponential", (np.exp(we_p[0]), np.exp(we_p[1])), we_pw)):
+        diff = ln_pw - pw
+        R = float(diff.sum())
+        sigma = float(diff.std())
+        p_value = float(special.erfc(abs(R) / np.sqrt(2 * n * sigma ** 2))) if sigma > 0 else 1.0
+        rows.append((label, xmin, name, float(params[0]), float(params[1]) if len(params) > 1 else 0.0,
+                     float(pw.sum()), R, p_value))
+write("comparison_sample.ref.tsv",
+      ["x_min_rule", "x_min", "law", "p0", "p1", "log_likelihood", "ratio", "p_value"], rows)
