@@ -39,6 +39,7 @@ configure_file(sim/version.hpp.in ${CMAKE_BINARY_DIR}/generated/sim/version.hpp 
 
 add_subdirectory(sim)
 add_subdirectory(analysis)
+add_subdirectory(apps)
 add_subdirectory(bench)
 
 include(CTest)

@@ -5,6 +5,7 @@ add_library(flowarrest_analysis SHARED
     bootstrap.cpp
     divergence_fit.cpp
     model_comparison.cpp
+    table_io.cpp
     gsl_support.cpp
 )
 add_library(flowarrest::analysis ALIAS flowarrest_analysis)

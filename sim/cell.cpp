@@ -1,6 +1,6 @@
 #include "sim/cell.hpp"
 
-#include "sim/errors.hpp"
+#include "common/errors.hpp"
 
 #include <cmath>
 #include <sstream>

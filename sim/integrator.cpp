@@ -1,6 +1,6 @@
 #include "sim/integrator.hpp"
 
-#include "sim/errors.hpp"
+#include "common/errors.hpp"
 #include "sim/parallel.hpp"
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 #include "sim/neighbor_list.hpp"
 
-#include "sim/errors.hpp"
+#include "common/errors.hpp"
 #include "sim/parallel.hpp"
 
 #include <omp.h>

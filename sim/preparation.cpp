@@ -1,6 +1,6 @@
 #include "sim/preparation.hpp"
 
-#include "sim/errors.hpp"
+#include "common/errors.hpp"
 #include "sim/random.hpp"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #include "sim/simulation.hpp"
 
-#include "sim/errors.hpp"
+#include "common/errors.hpp"
 #include "sim/integrator.hpp"
 #include "sim/observables.hpp"
 

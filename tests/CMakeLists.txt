@@ -41,3 +41,10 @@ foreach(t lognormal_test survival_test bootstrap_test divergence_fit_test
         model_comparison_test)
     flowarrest_analysis_test(${t})
 endforeach()
+
+# The executables as a user runs them.
+add_executable(postprocess_cli_test cli/postprocess_cli_test.cpp)
+target_link_libraries(postprocess_cli_test PRIVATE GTest::gtest GTest::gtest_main flowarrest_warnings)
+target_compile_definitions(postprocess_cli_test PRIVATE POSTPROCESS_BIN="$<TARGET_FILE:postprocess>")
+add_dependencies(postprocess_cli_test postprocess)
+gtest_discover_tests(postprocess_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,5 +1,5 @@
 #include "sim/cell.hpp"
-#include "sim/errors.hpp"
+#include "common/errors.hpp"
 #include "sim/random.hpp"
 
 #include <gtest/gtest.h>

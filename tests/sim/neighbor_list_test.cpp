@@ -1,6 +1,6 @@
 #include "support/scenes.hpp"
 
-#include "sim/errors.hpp"
+#include "common/errors.hpp"
 #include "sim/neighbor_list.hpp"
 #include "sim/preparation.hpp"
 

@@ -1,7 +1,7 @@
 #include "support/scenes.hpp"
 
 #include "sim/cell_driver.hpp"
-#include "sim/errors.hpp"
+#include "common/errors.hpp"
 #include "sim/observables.hpp"
 #include "sim/simulation.hpp"
 

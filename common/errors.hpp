@@ -1,5 +1,5 @@
 #pragma once
-// Typed errors thrown by the libraries. They carry a complete one-line message naming the
+// Typed errors thrown by every flowarrest library (header-only, shared by sim/ and analysis/). They carry a complete one-line message naming the
 // parameter, file, step or particle at fault; the libraries never print or exit.
 #include <stdexcept>
 #include <string>

@@ -1,0 +1,12 @@
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+
+add_library(flowarrest_cli STATIC cli.cpp)
+target_include_directories(flowarrest_cli PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
+target_link_libraries(flowarrest_cli PUBLIC Boost::program_options
+    PRIVATE flowarrest_warnings flowarrest_optimise)
+
+add_executable(postprocess postprocess.cpp postprocess_commands.cpp)
+target_link_libraries(postprocess PRIVATE flowarrest::analysis flowarrest_cli
+    flowarrest_warnings flowarrest_optimise)

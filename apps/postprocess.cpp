@@ -1,0 +1,187 @@
+// postprocess: the statistics of arrest from arrest times of any source.
+//   postprocess SUBCOMMAND [options] [FILE...]      (FILE "-" or absent: stdin)
+// Subcommands: lognormal, compare, survival, bootstrap, ensemble, powerlaw. TSV on stdout.
+#include "common/errors.hpp"
+
+#include "apps/cli.hpp"
+#include "apps/postprocess_commands.hpp"
+#include "sim/version.hpp"
+
+#include <boost/program_options.hpp>
+
+#include <iostream>
+#include <set>
+#include <sstream>
+
+namespace po = boost::program_options;
+using namespace flowarrest;
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: postprocess SUBCOMMAND [options] [FILE...]
+
+Subcommands (one sample of arrest times; FILE is numbers one per line, TSV or CSV):
+  lognormal   censored log-normal MLE: m, s, standard errors, mean, variance, median
+  compare     log-normal against exponential, power law and stretched exponential (Vuong)
+  survival    Kaplan-Meier survival function C(t_c) with a Greenwood band
+  bootstrap   mean t_c and Delta = std/mean with percentile and BCa intervals
+Subcommands over tables:
+  ensemble    simulate's TSV records grouped by (mu_s, tau_a): one row per group
+  powerlaw    fit tbar - t0 = A (mu_c - mu)^-alpha per mu_s (reads ensemble's output)
+
+Censoring: a column 'arrested' (1 = arrested at t, 0 = still flowing at t) wherever present,
+or --t-max T (times >= T are censored at T). Output: TSV with one header line (--json for
+JSON); numbers read back exactly; NA marks an undefined value.
+Exit codes: 0 success, 2 usage error, 1 bad input or failed fit.
+)";
+
+int body(int argc, char** argv) {
+    if (argc < 2)
+        throw cli::UsageError("missing SUBCOMMAND (try --help)");
+    const std::string command = argv[1];
+    if (command == "--help" || command == "-h") {
+        std::cout << kUsage;
+        return cli::kExitOk;
+    }
+    if (command == "--version") {
+        std::cout << "postprocess (flowarrest) " << kVersion << "\n";
+        return cli::kExitOk;
+    }
+    const std::set<std::string> known{"lognormal", "compare",  "survival",
+                                      "bootstrap", "ensemble", "powerlaw"};
+    if (!known.count(command))
+        throw cli::UsageError("unknown subcommand '" + command + "'");
+
+    po::options_description common("Options");
+    common.add_options()("help,h", "this help")(
+        "out,o", po::value<std::string>()->default_value("-"),
+        "output file (written atomically), - = stdout")("json", "JSON instead of TSV");
+    po::options_description sample("Sample (lognormal, compare, survival, bootstrap)");
+    sample.add_options()("column", po::value<std::string>()->default_value(""),
+                         "column of times (default t_c, else t, else the first)")(
+        "arrested-column", po::value<std::string>()->default_value(""),
+        "column of arrest flags (default 'arrested' when present)")("t-max", po::value<double>(),
+                                                                    "censor times >= T at T")(
+        "x-min", po::value<double>()->default_value(0.0),
+        "compare: fit on t >= x_min (0 = smallest time)")(
+        "confidence", po::value<double>()->default_value(0.95),
+        "interval level, in (0, 1)")("band", po::value<std::string>()->default_value("loglog"),
+                                     "survival: Greenwood band loglog (stays in [0,1]) or linear")(
+        "resamples", po::value<long>()->default_value(100000),
+        "bootstrap: resamples B (paper: 1e5)")("seed", po::value<std::uint64_t>()->default_value(1),
+                                               "bootstrap: seed");
+    po::options_description fit("powerlaw");
+    fit.add_options()("mu-column", po::value<std::string>()->default_value("mu"),
+                      "stress ratio column")(
+        "tbar-column", po::value<std::string>()->default_value("tbar"),
+        "mean arrest time column")("lo-column", po::value<std::string>()->default_value("tbar_lo"),
+                                   "lower CI column (weights)")(
+        "hi-column", po::value<std::string>()->default_value("tbar_hi"),
+        "upper CI column (weights)")("group-column",
+                                     po::value<std::string>()->default_value("mu_s"),
+                                     "fit each value of this column separately, when present")(
+        "unweighted",
+        "ignore the CI columns")("residuals", po::value<std::string>()->default_value("relative"),
+                                 "relative (ln model - ln tbar, default) or linear (model - tbar)")(
+        "fix-t0", po::value<double>(), "hold t0 at this value")(
+        "ci-level", po::value<double>()->default_value(0.95), "level of tbar_lo/tbar_hi");
+    po::options_description hidden;
+    hidden.add_options()("files", po::value<std::vector<std::string>>(), "input files");
+    po::positional_options_description positional;
+    positional.add("files", -1);
+    po::options_description all;
+    all.add(common).add(sample).add(fit).add(hidden);
+    po::variables_map vm;
+    po::store(po::command_line_parser(argc - 1, argv + 1).options(all).positional(positional).run(),
+              vm);
+    po::notify(vm);
+    if (vm.count("help")) {
+        std::cout << kUsage << "\n" << common << "\n" << sample << "\n" << fit;
+        return cli::kExitOk;
+    }
+    std::vector<std::string> files = vm.count("files") ? vm["files"].as<std::vector<std::string>>()
+                                                       : std::vector<std::string>{"-"};
+    const double confidence = vm["confidence"].as<double>();
+    if (!(confidence > 0.0 && confidence < 1.0))
+        throw ConfigError("--confidence must be in (0, 1) (got " + std::to_string(confidence) +
+                          ")");
+    if (command != "ensemble" && files.size() != 1)
+        throw cli::UsageError(command + " reads one file (got " + std::to_string(files.size()) +
+                              ")");
+
+    std::ostringstream comment;
+    comment << "postprocess " << kVersion << " " << command;
+    postprocess::OutputTable table;
+    postprocess::BootstrapSettings boot;
+    boot.resamples = vm["resamples"].as<long>();
+    boot.seed = vm["seed"].as<std::uint64_t>();
+    boot.confidence = confidence;
+    if (boot.resamples < 2)
+        throw ConfigError("--resamples must be >= 2 (got " + std::to_string(boot.resamples) + ")");
+
+    if (command == "ensemble") {
+        std::vector<analysis::Table> tables;
+        for (const auto& f : files)
+            tables.push_back(analysis::read_table_file(f));
+        table = postprocess::ensemble_command(tables, boot);
+        comment << " resamples=" << boot.resamples << " seed=" << boot.seed;
+    } else if (command == "powerlaw") {
+        postprocess::PowerlawColumns columns;
+        columns.mu = vm["mu-column"].as<std::string>();
+        columns.tbar = vm["tbar-column"].as<std::string>();
+        columns.lo = vm["lo-column"].as<std::string>();
+        columns.hi = vm["hi-column"].as<std::string>();
+        columns.group = vm["group-column"].as<std::string>();
+        columns.use_intervals = !vm.count("unweighted");
+        analysis::DivergenceOptions options;
+        const std::string residuals = vm["residuals"].as<std::string>();
+        if (residuals == "relative")
+            options.residuals = analysis::DivergenceResiduals::relative;
+        else if (residuals == "linear")
+            options.residuals = analysis::DivergenceResiduals::linear;
+        else
+            throw ConfigError("--residuals must be relative or linear (got " + residuals + ")");
+        if (vm.count("fix-t0")) {
+            options.fix_t0 = true;
+            options.t0_value = vm["fix-t0"].as<double>();
+        }
+        options.confidence = vm["ci-level"].as<double>();
+        table =
+            postprocess::powerlaw_command(analysis::read_table_file(files[0]), columns, options);
+        comment << " residuals=" << residuals;
+    } else {
+        postprocess::SampleColumns columns;
+        columns.time = vm["column"].as<std::string>();
+        columns.arrested = vm["arrested-column"].as<std::string>();
+        if (vm.count("t-max"))
+            columns.t_max = vm["t-max"].as<double>();
+        const auto s = postprocess::extract_sample(analysis::read_table_file(files[0]), columns);
+        if (command == "lognormal") {
+            table = postprocess::lognormal_command(s);
+        } else if (command == "compare") {
+            table = postprocess::compare_command(s, vm["x-min"].as<double>());
+        } else if (command == "survival") {
+            analysis::SurvivalOptions options;
+            options.confidence = confidence;
+            const std::string band = vm["band"].as<std::string>();
+            if (band == "loglog")
+                options.transform = analysis::BandTransform::log_log;
+            else if (band == "linear")
+                options.transform = analysis::BandTransform::linear;
+            else
+                throw ConfigError("--band must be loglog or linear (got " + band + ")");
+            table = postprocess::survival_command(s, options);
+        } else {
+            table = postprocess::bootstrap_command(s, boot);
+            comment << " resamples=" << boot.resamples << " seed=" << boot.seed;
+        }
+    }
+    const std::string text = vm.count("json") ? postprocess::render_json(table)
+                                              : postprocess::render_tsv(table, comment.str());
+    cli::write_output(vm["out"].as<std::string>(), text);
+    return cli::kExitOk;
+}
+
+} // namespace
+
+int main(int argc, char** argv) { return cli::run_main("postprocess", body, argc, argv); }

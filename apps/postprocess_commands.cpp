@@ -1,0 +1,358 @@
+#include "apps/postprocess_commands.hpp"
+
+#include "common/errors.hpp"
+
+#include "analysis/bootstrap.hpp"
+#include "analysis/lognormal.hpp"
+#include "analysis/model_comparison.hpp"
+#include "apps/cli.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace flowarrest::postprocess {
+
+using analysis::FitStatus;
+
+namespace {
+
+std::string field_text(const Field& f) {
+    if (const auto* d = std::get_if<double>(&f))
+        return cli::format_number(*d);
+    if (const auto* l = std::get_if<long>(&f))
+        return std::to_string(*l);
+    if (const auto* s = std::get_if<std::string>(&f))
+        return *s;
+    return "NA";
+}
+
+std::string json_string(const std::string& s) {
+    std::string out = "\"";
+    for (char c : s) {
+        if (c == '"' || c == '\\')
+            out += '\\';
+        if (c == '\t') {
+            out += "\\t";
+            continue;
+        }
+        out += c;
+    }
+    return out + "\"";
+}
+
+std::string line_of(const analysis::Table& t, std::size_t row) {
+    return t.source + ":" + std::to_string(t.lines[row]);
+}
+
+Field number_or_undefined(bool defined, double v) {
+    return defined ? Field{v} : Field{Undefined{}};
+}
+
+} // namespace
+
+std::string render_tsv(const OutputTable& table, const std::string& header_comment) {
+    std::string out;
+    if (!header_comment.empty())
+        out += "# " + header_comment + "\n";
+    for (std::size_t c = 0; c < table.columns.size(); ++c) {
+        if (c)
+            out += '\t';
+        out += table.columns[c];
+    }
+    out += '\n';
+    for (const auto& row : table.rows) {
+        for (std::size_t c = 0; c < row.size(); ++c) {
+            if (c)
+                out += '\t';
+            out += field_text(row[c]);
+        }
+        out += '\n';
+    }
+    return out;
+}
+
+std::string render_json(const OutputTable& table) {
+    std::string out = "[\n";
+    for (std::size_t r = 0; r < table.rows.size(); ++r) {
+        out += "  {";
+        for (std::size_t c = 0; c < table.columns.size(); ++c) {
+            const Field& f = table.rows[r][c];
+            if (c)
+                out += ", ";
+            out += json_string(table.columns[c]);
+            out += ": ";
+            if (std::holds_alternative<std::string>(f))
+                out += json_string(std::get<std::string>(f));
+            else if (std::holds_alternative<Undefined>(f))
+                out += "null";
+            else
+                out += field_text(f);
+        }
+        out += r + 1 < table.rows.size() ? "},\n" : "}\n";
+    }
+    return out + "]\n";
+}
+
+Sample extract_sample(const analysis::Table& table, const SampleColumns& columns) {
+    std::string time = columns.time;
+    if (time.empty())
+        time = table.find("t_c") >= 0 ? "t_c" : table.find("t") >= 0 ? "t" : table.columns[0];
+    const auto& t = table.column(time);
+    const std::string arrested_name = columns.arrested.empty()
+                                          ? (table.find("arrested") >= 0 ? "arrested" : "")
+                                          : columns.arrested;
+    const std::vector<double>* flags =
+        arrested_name.empty() ? nullptr : &table.column(arrested_name);
+    const bool has_t_max_column = table.find("t_max") >= 0;
+    Sample s;
+    for (std::size_t i = 0; i < table.rows(); ++i) {
+        bool arrested = true;
+        if (flags) {
+            const double f = (*flags)[i];
+            if (f != 0.0 && f != 1.0)
+                throw IoError(line_of(table, i) + ": column '" + arrested_name +
+                              "' must be 0 or 1 (got " + cli::format_number(f) + ")");
+            arrested = f == 1.0;
+        }
+        double v = t[i];
+        // A still-flowing run of simulate is censored at its t_max.
+        if (!arrested && has_t_max_column)
+            v = table.column("t_max")[i];
+        if (columns.t_max && v >= *columns.t_max) {
+            v = *columns.t_max;
+            arrested = false;
+        }
+        if (analysis::Table::missing(v))
+            throw IoError(line_of(table, i) + ": column '" + time + "': missing value (NA)");
+        if (!(v > 0.0))
+            throw IoError(line_of(table, i) + ": column '" + time +
+                          "': arrest times must be > 0 (got " + cli::format_number(v) + ")");
+        s.t.push_back(v);
+        s.arrested.push_back(arrested ? 1 : 0);
+    }
+    return s;
+}
+
+OutputTable lognormal_command(const Sample& sample) {
+    const auto fit = analysis::fit_lognormal_censored(sample.t, sample.arrested);
+    if (!fit.ok())
+        throw NumericalError(std::string("lognormal fit: ") + fit.message);
+    OutputTable out;
+    out.columns = {"n",         "n_arrested",     "m",   "s",    "se_m",     "se_s",
+                   "cov_ms",    "log_likelihood", "aic", "mean", "variance", "median",
+                   "iterations"};
+    out.rows.push_back({fit.n, fit.n_arrested, fit.m, fit.s, fit.se_m, fit.se_s, fit.cov_ms,
+                        fit.log_likelihood, fit.aic, fit.mean, fit.variance, fit.median,
+                        static_cast<long>(fit.iterations)});
+    return out;
+}
+
+OutputTable compare_command(const Sample& sample, double x_min) {
+    const auto c = analysis::compare_heavy_tailed(sample.t, sample.arrested, x_min);
+    if (!c.ok())
+        throw NumericalError(std::string("model comparison: ") + c.message);
+    OutputTable out;
+    out.columns = {"law",
+                   "x_min",
+                   "n",
+                   "param1",
+                   "value1",
+                   "param2",
+                   "value2",
+                   "log_likelihood",
+                   "aic",
+                   "R_lognormal_vs_law",
+                   "normalized_R",
+                   "p_value",
+                   "status"};
+    for (const auto& f : c.fits) {
+        std::vector<Field> row{f.name, c.x_min, c.n_used};
+        for (std::size_t k = 0; k < 2; ++k) {
+            if (f.ok() && k < f.params.size()) {
+                row.push_back(f.param_names[k]);
+                row.push_back(f.params[k]);
+            } else {
+                row.push_back(std::string("-"));
+                row.push_back(Undefined{});
+            }
+        }
+        row.push_back(number_or_undefined(f.ok(), f.log_likelihood));
+        row.push_back(number_or_undefined(f.ok(), f.aic));
+        const analysis::LikelihoodRatio* r = nullptr;
+        for (const auto& q : c.ratios)
+            if (q.alternative == f.name)
+                r = &q;
+        row.push_back(number_or_undefined(r != nullptr, r ? r->ratio : 0.0));
+        row.push_back(number_or_undefined(r != nullptr, r ? r->normalized_ratio : 0.0));
+        row.push_back(number_or_undefined(r != nullptr, r ? r->p_value : 0.0));
+        row.push_back(f.ok() ? std::string("ok") : std::string(to_string(f.status)));
+        out.rows.push_back(std::move(row));
+    }
+    return out;
+}
+
+OutputTable survival_command(const Sample& sample, const analysis::SurvivalOptions& options) {
+    const auto curve = analysis::kaplan_meier(sample.t, sample.arrested, options);
+    if (!curve.ok())
+        throw NumericalError(std::string("survival: ") + curve.message);
+    OutputTable out;
+    out.columns = {"t", "at_risk", "arrested", "survival", "std_error", "lower", "upper"};
+    for (std::size_t k = 0; k < curve.t.size(); ++k)
+        out.rows.push_back({curve.t[k], curve.at_risk[k], curve.arrested[k], curve.survival[k],
+                            curve.std_error[k], curve.lower[k], curve.upper[k]});
+    return out;
+}
+
+OutputTable bootstrap_command(const Sample& sample, const BootstrapSettings& settings) {
+    std::vector<double> arrested;
+    for (std::size_t i = 0; i < sample.t.size(); ++i)
+        if (sample.arrested[i])
+            arrested.push_back(sample.t[i]);
+    if (arrested.empty())
+        throw NumericalError("bootstrap: no arrested runs in the sample");
+    analysis::BootstrapOptions options;
+    options.resamples = settings.resamples;
+    options.seed = settings.seed;
+    options.confidence = settings.confidence;
+    const auto r = analysis::bootstrap_mean_and_delta(arrested, options);
+    if (!r.ok())
+        throw NumericalError("bootstrap: " + r.message);
+    OutputTable out;
+    out.columns = {"statistic",       "estimate", "standard_error", "percentile_low",
+                   "percentile_high", "bca_low",  "bca_high",       "n",
+                   "resamples",       "seed",     "confidence"};
+    for (const auto& [name, iv] : {std::pair{"mean", r.mean}, std::pair{"delta", r.delta}})
+        out.rows.push_back({std::string(name), iv.estimate, iv.standard_error, iv.percentile_low,
+                            iv.percentile_high, iv.bca_low, iv.bca_high, r.n, r.resamples,
+                            static_cast<long>(settings.seed), settings.confidence});
+    return out;
+}
+
+OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
+                             const BootstrapSettings& settings) {
+    struct Group {
+        std::vector<double> t, mu, phi_arrested;
+        std::vector<std::uint8_t> arrested;
+    };
+    std::map<std::pair<double, double>, Group> groups;
+    for (const auto& table : tables) {
+        const auto sample = extract_sample(table, {});
+        const auto& mu_s = table.column("mu_s");
+        const auto& tau_a = table.column("tau_a");
+        const auto& mu = table.column("mu");
+        const auto& phi = table.column("phi");
+        for (std::size_t i = 0; i < table.rows(); ++i) {
+            Group& g = groups[{mu_s[i], tau_a[i]}];
+            g.t.push_back(sample.t[i]);
+            g.arrested.push_back(sample.arrested[i]);
+            g.mu.push_back(mu[i]);
+            if (sample.arrested[i])
+                g.phi_arrested.push_back(phi[i]);
+        }
+    }
+    OutputTable out;
+    out.columns = {"mu_s",    "tau_a",   "mu",    "n",        "n_arrested", "m",   "s",     "tbar",
+                   "tbar_lo", "tbar_hi", "delta", "delta_lo", "delta_hi",   "phi", "status"};
+    analysis::BootstrapOptions options;
+    options.resamples = settings.resamples;
+    options.seed = settings.seed;
+    options.confidence = settings.confidence;
+    for (const auto& [key, g] : groups) {
+        double mu_mean = 0.0;
+        for (double v : g.mu)
+            mu_mean += v;
+        mu_mean /= static_cast<double>(g.mu.size());
+        std::vector<double> arrested_t;
+        for (std::size_t i = 0; i < g.t.size(); ++i)
+            if (g.arrested[i])
+                arrested_t.push_back(g.t[i]);
+        const auto fit = analysis::fit_lognormal_censored(g.t, g.arrested);
+        std::vector<Field> row{key.first, key.second, mu_mean, static_cast<long>(g.t.size()),
+                               static_cast<long>(arrested_t.size())};
+        row.push_back(number_or_undefined(fit.ok(), fit.m));
+        row.push_back(number_or_undefined(fit.ok(), fit.s));
+        std::string status = fit.ok() ? "ok" : std::string("lognormal ") + to_string(fit.status);
+        if (!arrested_t.empty()) {
+            const auto b = analysis::bootstrap_mean_and_delta(arrested_t, options);
+            for (const auto* iv : {&b.mean, &b.delta}) {
+                row.push_back(iv->estimate);
+                row.push_back(iv->bca_low);
+                row.push_back(iv->bca_high);
+            }
+            double phi = 0.0;
+            for (double v : g.phi_arrested)
+                phi += v;
+            row.push_back(phi / static_cast<double>(g.phi_arrested.size()));
+        } else {
+            for (int k = 0; k < 7; ++k)
+                row.push_back(Undefined{});
+            status = "no arrests";
+        }
+        row.push_back(status);
+        out.rows.push_back(std::move(row));
+    }
+    return out;
+}
+
+OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns& columns,
+                             const analysis::DivergenceOptions& options) {
+    const auto& mu = table.column(columns.mu);
+    const auto& tbar = table.column(columns.tbar);
+    const bool intervals =
+        columns.use_intervals && table.find(columns.lo) >= 0 && table.find(columns.hi) >= 0;
+    const bool grouped = table.find(columns.group) >= 0;
+    // Rows with a missing (NA) value, such as an ensemble group without arrests, are skipped.
+    std::map<double, std::vector<std::size_t>> groups;
+    for (std::size_t i = 0; i < table.rows(); ++i) {
+        bool missing = analysis::Table::missing(mu[i]) || analysis::Table::missing(tbar[i]);
+        if (intervals)
+            missing = missing || analysis::Table::missing(table.column(columns.lo)[i]) ||
+                      analysis::Table::missing(table.column(columns.hi)[i]);
+        if (!missing)
+            groups[grouped ? table.column(columns.group)[i] : 0.0].push_back(i);
+    }
+    if (groups.empty())
+        throw IoError(table.source + ": no row with every column needed by powerlaw");
+    OutputTable out;
+    if (grouped)
+        out.columns.push_back(columns.group);
+    for (const char* c :
+         {"n", "mu_c", "se_mu_c", "alpha", "se_alpha", "t0", "se_t0", "A", "se_A", "chi2",
+          "reduced_chi2", "dof", "residuals", "weighted", "status", "message"})
+        out.columns.push_back(c);
+    for (const auto& [key, rows] : groups) {
+        std::vector<double> m, y, lo, hi;
+        for (std::size_t i : rows) {
+            m.push_back(mu[i]);
+            y.push_back(tbar[i]);
+            if (intervals) {
+                lo.push_back(table.column(columns.lo)[i]);
+                hi.push_back(table.column(columns.hi)[i]);
+            }
+        }
+        const auto fit = analysis::fit_divergence(m, y, lo, hi, options);
+        if (fit.status == FitStatus::invalid_input)
+            throw IoError(table.source +
+                          (grouped ? " (" + columns.group + " = " + cli::format_number(key) + ")"
+                                   : std::string()) +
+                          ": " + fit.message);
+        std::vector<Field> row;
+        if (grouped)
+            row.push_back(key);
+        const bool se = fit.std_errors_defined;
+        row.insert(row.end(),
+                   {static_cast<long>(m.size()), fit.mu_c, number_or_undefined(se, fit.se_mu_c),
+                    fit.alpha, number_or_undefined(se, fit.se_alpha), fit.t0,
+                    number_or_undefined(se && !options.fix_t0, fit.se_t0), fit.A,
+                    number_or_undefined(se, fit.se_A), fit.chi2,
+                    number_or_undefined(fit.dof > 0, fit.reduced_chi2), static_cast<long>(fit.dof),
+                    std::string(to_string(fit.residuals)), static_cast<long>(fit.weighted),
+                    std::string(to_string(fit.status)), fit.message});
+        out.rows.push_back(std::move(row));
+    }
+    return out;
+}
+
+} // namespace flowarrest::postprocess

@@ -1,0 +1,59 @@
+#pragma once
+// The subcommands of postprocess as functions from parsed inputs to an output table, so that
+// main stays a dispatcher. Each throws IoError for bad input (naming file and line) and
+// NumericalError when a fit fails on the data it was given.
+#include "analysis/divergence_fit.hpp"
+#include "analysis/survival.hpp"
+#include "analysis/table_io.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace flowarrest::postprocess {
+
+// A cell of the output: a number, a word, or "undefined" (NA in TSV, null in JSON).
+struct Undefined {};
+using Field = std::variant<double, long, std::string, Undefined>;
+
+struct OutputTable {
+    std::vector<std::string> columns;
+    std::vector<std::vector<Field>> rows;
+};
+std::string render_tsv(const OutputTable& table, const std::string& header_comment);
+std::string render_json(const OutputTable& table);
+
+// A sample of arrest times with its censoring, taken from one table.
+struct SampleColumns {
+    std::string time;            // "" = t_c, else t, else the first column
+    std::string arrested;        // "" = "arrested" when present (otherwise every run arrested)
+    std::optional<double> t_max; // times >= t_max are censored at t_max
+};
+struct Sample {
+    std::vector<double> t;
+    std::vector<std::uint8_t> arrested;
+};
+Sample extract_sample(const analysis::Table& table, const SampleColumns& columns);
+
+OutputTable lognormal_command(const Sample& sample);
+OutputTable compare_command(const Sample& sample, double x_min);
+OutputTable survival_command(const Sample& sample, const analysis::SurvivalOptions& options);
+struct BootstrapSettings {
+    long resamples = 100000;
+    std::uint64_t seed = 1;
+    double confidence = 0.95;
+};
+OutputTable bootstrap_command(const Sample& sample, const BootstrapSettings& settings);
+// simulate's records grouped by (mu_s, tau_a).
+OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
+                             const BootstrapSettings& settings);
+struct PowerlawColumns {
+    std::string mu = "mu", tbar = "tbar", lo = "tbar_lo", hi = "tbar_hi", group = "mu_s";
+    bool use_intervals = true;
+};
+OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns& columns,
+                             const analysis::DivergenceOptions& options);
+
+} // namespace flowarrest::postprocess

@@ -1,0 +1,180 @@
+// postprocess as a user runs it: exit codes, one-line errors, no partial output, the
+// ensemble | powerlaw pipe.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+    int code;
+    std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+class PostprocessCli : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ =
+            fs::temp_directory_path() /
+            ("flowarrest_cli_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+             "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::create_directories(dir_);
+    }
+    void TearDown() override {
+        if (!std::getenv("KEEP_CLI_TEST_FILES"))
+            fs::remove_all(dir_);
+    }
+    fs::path file(const std::string& name, const std::string& text) {
+        const fs::path p = dir_ / name;
+        std::ofstream(p) << text;
+        return p;
+    }
+    CommandResult run(const std::string& args, const std::string& stdin_text = "") {
+        const fs::path in = file("stdin.txt", stdin_text);
+        const std::string cmd = std::string(POSTPROCESS_BIN) + " " + args + " < " + in.string() +
+                                " > " + (dir_ / "out.txt").string() + " 2> " +
+                                (dir_ / "err.txt").string();
+        const int status = std::system(cmd.c_str());
+        return {WEXITSTATUS(status), slurp(dir_ / "out.txt"), slurp(dir_ / "err.txt")};
+    }
+    fs::path dir_;
+};
+
+int count_lines(const std::string& s) {
+    int n = 0;
+    for (char c : s)
+        n += c == '\n';
+    return n;
+}
+
+} // namespace
+
+TEST_F(PostprocessCli, HelpAndVersion) {
+    EXPECT_EQ(run("--help").code, 0);
+    EXPECT_NE(run("--help").out.find("lognormal"), std::string::npos);
+    const CommandResult v = run("--version");
+    EXPECT_EQ(v.code, 0);
+    EXPECT_EQ(v.out.rfind("postprocess (flowarrest) ", 0), 0u);
+    EXPECT_EQ(run("bootstrap --help").code, 0);
+}
+
+TEST_F(PostprocessCli, UsageErrorsExitTwoWithOneLine) {
+    for (const char* args : {"", "frob", "lognormal --no-such-option", "survival --band cubic",
+                             "bootstrap --resamples 1", "lognormal --confidence 2"}) {
+        const CommandResult r = run(args, "1\n2\n");
+        EXPECT_EQ(r.code, 2) << args;
+        EXPECT_EQ(count_lines(r.err), 1) << args << ": " << r.err;
+        EXPECT_EQ(r.err.rfind("postprocess: error: ", 0), 0u) << r.err;
+        EXPECT_TRUE(r.out.empty()) << args;
+    }
+}
+
+TEST_F(PostprocessCli, BadDataNamesFileAndLineAndWritesNothing) {
+    const fs::path out = dir_ / "result.tsv";
+    struct Case {
+        const char* text;
+        const char* expect;
+    } cases[] = {{"1\n2\nabc\n", ":3: column 't': 'abc' is not a number"},
+                 {"1\nnan\n", ":2: column 't': nan is not finite"},
+                 {"1\ninf\n", ":2: column 't': inf is not finite"},
+                 {"1\n0\n", ":2: column 't': arrest times must be > 0"},
+                 {"1\n-5\n", ":2: column 't': arrest times must be > 0"},
+                 {"", "no data rows"},
+                 {"t\tarrested\n1\t1\n2\t3\n", ":3: column 'arrested' must be 0 or 1"}};
+    for (const auto& c : cases) {
+        const fs::path in = file("data.tsv", c.text);
+        const CommandResult r = run("lognormal --out " + out.string() + " " + in.string());
+        EXPECT_EQ(r.code, 1) << c.text;
+        EXPECT_EQ(count_lines(r.err), 1) << r.err;
+        EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find(in.string()), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(out));
+        EXPECT_FALSE(fs::exists(out.string() + ".tmp"));
+    }
+}
+
+TEST_F(PostprocessCli, DegenerateFitIsAnErrorNotANaN) {
+    const CommandResult r = run("lognormal", "3\n3\n3\n");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("degenerate"), std::string::npos);
+    EXPECT_TRUE(r.out.empty());
+}
+
+TEST_F(PostprocessCli, OutputReadsBackExactlyAndRecordsTheVersion) {
+    const CommandResult r = run("lognormal", "# name\n1.5\n2.25\n100\n");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out.rfind("# postprocess ", 0), 0u);
+    EXPECT_EQ(r.out.find("nan"), std::string::npos);
+    // m = mean of logs, printed shortest-exact: parse and compare bit for bit.
+    std::istringstream lines(r.out);
+    std::string comment, header, row;
+    std::getline(lines, comment);
+    std::getline(lines, header);
+    std::getline(lines, row);
+    std::istringstream fields(row);
+    std::string n, na, m;
+    std::getline(fields, n, '\t');
+    std::getline(fields, na, '\t');
+    std::getline(fields, m, '\t');
+    const double expected = (std::log(1.5) + std::log(2.25) + std::log(100.0)) / 3.0;
+    EXPECT_EQ(std::stod(m), expected);
+}
+
+TEST_F(PostprocessCli, EnsemblePipesIntoPowerlaw) {
+    // Synthetic simulate records: two frictions, six stresses each, 60 runs per stress with
+    // log-normal t_c whose mean diverges at mu_c = 0.12 (mu_s 0.001) and 0.35 (mu_s 1).
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    std::ostringstream runs;
+    runs << "mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s\n";
+    int seed = 0;
+    for (const auto& [mu_s, mu_c] : {std::pair{0.001, 0.12}, std::pair{1.0, 0.35}}) {
+        for (int k = 0; k < 6; ++k) {
+            const double mu = mu_c * (0.6 + 0.065 * k);
+            const double mean = 200.0 + 5.0 / (mu_c - mu);
+            const double s = 0.8;
+            const double m = std::log(mean) - 0.5 * s * s;
+            for (int r = 0; r < 60; ++r) {
+                const double t = std::exp(m + s * normal(rng));
+                const double t_max = 1e6;
+                const int arrested = t < t_max;
+                runs << mu_s << "\t" << 1e-4 * mu << "\t1e-4\t1000\t" << ++seed << "\t" << arrested
+                     << "\t" << (arrested ? t : t_max) << "\t" << t_max << "\t" << mu
+                     << "\t0.6\t4\t1\t1\n";
+            }
+        }
+    }
+    const fs::path in = file("runs.tsv", runs.str());
+    const fs::path ensemble = dir_ / "ensemble.tsv";
+    const CommandResult e =
+        run("ensemble --resamples 2000 --out " + ensemble.string() + " " + in.string());
+    ASSERT_EQ(e.code, 0) << e.err;
+    const std::string text = slurp(ensemble);
+    EXPECT_EQ(count_lines(text), 2 + 12); // comment, header, one row per group
+    const CommandResult p = run("powerlaw " + ensemble.string());
+    ASSERT_EQ(p.code, 0) << p.err;
+    EXPECT_EQ(count_lines(p.out), 2 + 2); // one row per friction
+    EXPECT_NE(p.out.find("\tok\t"), std::string::npos) << p.out;
+    // The same through a pipe.
+    const std::string cmd = std::string(POSTPROCESS_BIN) + " ensemble --resamples 2000 " +
+                            in.string() + " | " + POSTPROCESS_BIN + " powerlaw > " +
+                            (dir_ / "pipe.txt").string();
+    ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
+    EXPECT_EQ(slurp(dir_ / "pipe.txt"), p.out);
+}
