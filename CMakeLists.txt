@@ -42,6 +42,7 @@ add_subdirectory(analysis)
 add_subdirectory(apps)
 add_subdirectory(bench)
 
+
 include(CTest)
 if(BUILD_TESTING)
     find_package(GTest REQUIRED)

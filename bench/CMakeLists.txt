@@ -1,3 +1,7 @@
 add_executable(bench_core bench_core.cpp)
 target_link_libraries(bench_core PRIVATE flowarrest::sim OpenMP::OpenMP_CXX flowarrest_warnings
     flowarrest_optimise)
+
+add_executable(bench_bootstrap bench_bootstrap.cpp)
+target_link_libraries(bench_bootstrap PRIVATE flowarrest::analysis OpenMP::OpenMP_CXX
+    flowarrest_warnings flowarrest_optimise)
