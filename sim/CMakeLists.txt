@@ -1,6 +1,7 @@
 add_library(flowarrest_sim SHARED
     cell.cpp
     cell_driver.cpp
+    cell_dynamics.cpp
     contact_model.cpp
     particles.cpp
     neighbor_list.cpp

@@ -17,6 +17,8 @@ class CellDriver {
     virtual void half_kick(Cell& cell, const Mat3& stress, double dt) = 0;
     // Whether half_kick needs the measured stress (which costs a kinetic-stress sum).
     virtual bool needs_stress() const { return false; }
+    // Called after the cell was reduced, h -> h M (for drivers that keep a reference cell).
+    virtual void on_lattice_reduction(const Mat3i& /*M*/) {}
     virtual std::string name() const = 0;
 };
 

@@ -1,6 +1,7 @@
 #include "sim/integrator.hpp"
 
 #include "common/errors.hpp"
+
 #include "sim/parallel.hpp"
 
 #include <cstdint>

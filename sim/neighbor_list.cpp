@@ -1,6 +1,7 @@
 #include "sim/neighbor_list.hpp"
 
 #include "common/errors.hpp"
+
 #include "sim/parallel.hpp"
 
 #include <omp.h>

@@ -1,6 +1,7 @@
 #include "sim/preparation.hpp"
 
 #include "common/errors.hpp"
+
 #include "sim/random.hpp"
 
 #include <algorithm>

@@ -1,6 +1,7 @@
 #include "sim/simulation.hpp"
 
 #include "common/errors.hpp"
+
 #include "sim/integrator.hpp"
 #include "sim/observables.hpp"
 
@@ -84,6 +85,7 @@ void Simulation::rebuild(bool force_reduction) {
 void Simulation::rebuild_list(bool force_reduction) {
     if (force_reduction || cell_.needs_reduction()) {
         const Mat3i M = cell_.reduce();
+        driver_->on_lattice_reduction(M);
         const Mat3 M_inv = M.cast<double>().inverse(); // exact: M is unit upper-triangular integer
         for (auto& s : particles_.s)
             s = M_inv * s;

@@ -45,26 +45,6 @@ double max_energy_error(const Particles& p, const Cell& cell, double dt, double 
     return worst;
 }
 
-// Monodisperse FCC crystal, 4 k^3 spheres, nearest neighbours at `spacing` < D = 1, so that
-// all 12 contacts of every sphere are compressed; small random velocities.
-flowarrest::testing::GasScene compressed_fcc(int k, double spacing, double v) {
-    Particles p = make_polydisperse({4L * k * k * k, 0.0, 1.0}, 1);
-    const double a = spacing * std::sqrt(2.0); // cubic lattice constant
-    const Cell cell = Cell::cube(a * k);
-    const Vec3 basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
-    std::size_t i = 0;
-    for (int x = 0; x < k; ++x)
-        for (int y = 0; y < k; ++y)
-            for (int z = 0; z < k; ++z)
-                for (const Vec3& b : basis) {
-                    p.s[i] = (Vec3(x, y, z) + b) / k;
-                    const double t = static_cast<double>(i);
-                    p.u[i] = v * Vec3(std::sin(t), std::cos(3.0 * t), std::sin(7.0 * t));
-                    ++i;
-                }
-    return {std::move(p), cell};
-}
-
 } // namespace
 
 TEST(Conservation, EnergyDriftOfElasticGasIsBoundedOver1e5Steps) {
@@ -87,7 +67,7 @@ TEST(Conservation, EnergyErrorFallsAsDtSquared) {
     // with dt (chaos), so the order is measured where no contact opens or closes: a
     // compressed crystal whose contacts stay harmonic. Velocity Verlet then has an energy
     // error of exactly second order.
-    const auto crystal = compressed_fcc(4, 0.95, 1e-3);
+    const auto crystal = flowarrest::testing::compressed_fcc(4, 0.95, 1e-3);
     const double e_coarse = max_energy_error(crystal.particles, crystal.cell, 0.04, 400.0);
     const double e_mid = max_energy_error(crystal.particles, crystal.cell, 0.02, 400.0);
     const double e_fine = max_energy_error(crystal.particles, crystal.cell, 0.01, 400.0);

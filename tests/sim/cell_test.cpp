@@ -1,5 +1,6 @@
-#include "sim/cell.hpp"
 #include "common/errors.hpp"
+
+#include "sim/cell.hpp"
 #include "sim/random.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
+#include "common/errors.hpp"
 #include "support/scenes.hpp"
 
-#include "common/errors.hpp"
 #include "sim/neighbor_list.hpp"
 #include "sim/preparation.hpp"
 

@@ -1,7 +1,7 @@
+#include "common/errors.hpp"
 #include "support/scenes.hpp"
 
 #include "sim/cell_driver.hpp"
-#include "common/errors.hpp"
 #include "sim/observables.hpp"
 #include "sim/simulation.hpp"
 

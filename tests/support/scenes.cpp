@@ -59,4 +59,22 @@ std::unique_ptr<Simulation> make_dense(long n, double phi_final, std::uint64_t s
     return sim;
 }
 
+GasScene compressed_fcc(int k, double spacing, double v) {
+    Particles p = make_polydisperse({4L * k * k * k, 0.0, 1.0}, 1);
+    const double a = spacing * std::sqrt(2.0); // cubic lattice constant
+    const Cell cell = Cell::cube(a * k);
+    const Vec3 basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+    std::size_t i = 0;
+    for (int x = 0; x < k; ++x)
+        for (int y = 0; y < k; ++y)
+            for (int z = 0; z < k; ++z)
+                for (const Vec3& b : basis) {
+                    p.s[i] = (Vec3(x, y, z) + b) / k;
+                    const double t = static_cast<double>(i);
+                    p.u[i] = v * Vec3(std::sin(t), std::cos(3.0 * t), std::sin(7.0 * t));
+                    ++i;
+                }
+    return {std::move(p), cell};
+}
+
 } // namespace flowarrest::testing

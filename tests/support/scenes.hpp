@@ -23,4 +23,8 @@ std::unique_ptr<sim::Simulation> make_dense(long n, double phi_final, std::uint6
                                             const sim::SimulationParams& params,
                                             long compress_steps = 4000);
 
+// Monodisperse FCC crystal, 4 k^3 spheres, nearest neighbours at `spacing` < D = 1, so that
+// all 12 contacts of every sphere are compressed; small deterministic velocities of size v.
+GasScene compressed_fcc(int k, double spacing, double v);
+
 } // namespace flowarrest::testing
