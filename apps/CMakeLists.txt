@@ -10,3 +10,7 @@ target_link_libraries(flowarrest_cli PUBLIC Boost::program_options
 add_executable(postprocess postprocess.cpp postprocess_commands.cpp)
 target_link_libraries(postprocess PRIVATE flowarrest::analysis flowarrest_cli
     flowarrest_warnings flowarrest_optimise)
+
+add_executable(simulate simulate.cpp)
+target_link_libraries(simulate PRIVATE flowarrest::sim flowarrest_cli OpenMP::OpenMP_CXX
+    flowarrest_warnings flowarrest_optimise)

@@ -1,4 +1,6 @@
 add_library(flowarrest_sim SHARED
+    arrest.cpp
+    arrest_run.cpp
     cell.cpp
     cell_driver.cpp
     cell_dynamics.cpp

@@ -1,0 +1,242 @@
+// simulate: one constant-stress DEM run of the paper's protocol, from a dilute start to
+// arrest or to t_max. One TSV record on stdout; optional time series (TSV) file.
+//   simulate [--scene FILE] [options]      (command-line options override the scene file)
+#include "common/errors.hpp"
+
+#include "apps/cli.hpp"
+#include "sim/arrest_run.hpp"
+#include "sim/version.hpp"
+
+#include <boost/program_options.hpp>
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+namespace po = boost::program_options;
+using namespace flowarrest;
+
+namespace {
+
+constexpr const char* kRecordColumns =
+    "mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s";
+
+po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
+    po::options_description d("Options (units: d, m, tau0 = sqrt(m/k_n), stresses k_n/d)");
+    auto& ct = c.sim.contact;
+    d.add_options()("n", po::value<long>(&c.n)->default_value(1000),
+                    "particles (paper: 10000; 1000 here for a first try)")(
+        "mu-s", po::value<double>(&ct.mu_s)->default_value(1.0),
+        "Coulomb friction coefficient, >= 0")("tau",
+                                              po::value<double>(&c.tau_a)->default_value(0.0),
+                                              "applied shear stress tau_a (PK2, xy)")(
+        "p", po::value<double>(&c.p_a)->default_value(1e-4), "applied pressure p_a (paper 1e-4)")(
+        "phi0", po::value<double>(&c.phi0)->default_value(0.05),
+        "initial packing fraction (paper 0.05)")(
+        "dt", po::value<double>(&c.sim.dt)->default_value(0.02), "time step (paper 0.02)")(
+        "seed", po::value<std::uint64_t>(&seed)->default_value(1),
+        "seed of diameters and positions")("t-max", po::value<double>(&c.t_max)->default_value(2e5),
+                                           "end time if no arrest (paper 2e5 = 1e7 steps)")(
+        "width", po::value<double>(&c.width)->default_value(0.1),
+        "polydispersity: D in [(1-w), (1+w)]")(
+        "k-t-ratio", po::value<double>()->default_value(2.0 / 7.0),
+        "k_t / k_n")("gamma-n", po::value<double>(&ct.gamma_n)->default_value(0.1118),
+                     "normal damping rate (e_n = 0.88)")("gamma-t-ratio",
+                                                         po::value<double>()->default_value(0.5),
+                                                         "gamma_t / gamma_n (LAMMPS default 1/2)")(
+        "torque-arm", po::value<std::string>()->default_value("radius"),
+        "radius (LAMMPS) or contact_point")(
+        "skin", po::value<double>(&c.sim.skin)->default_value(0.2), "neighbour skin")(
+        "cell-mass-factor", po::value<double>(&c.cell_mass_factor)->default_value(1.0),
+        "W in units of N m l^2")("cell-damping",
+                                 po::value<double>(&c.cell_damping)->default_value(0.0),
+                                 "cell drag rate, 1/tau0")(
+        "reference", po::value<std::string>()->default_value("fixed"),
+        "PK2 reference cell: fixed, flip_consistent, reset_every, current")(
+        "reference-reset", po::value<long>(&c.reference_reset_interval)->default_value(1000),
+        "steps, for reset_every")("gamma-dot-min",
+                                  po::value<double>(&c.arrest.gamma_dot_min)->default_value(1e-9),
+                                  "arrest threshold (paper 1e-9)")(
+        "hold-time", po::value<double>(&c.hold_time)->default_value(0.0),
+        "keep running this long after t_c")("sampling",
+                                            po::value<std::string>()->default_value("log"),
+                                            "time series grid: log or linear")(
+        "samples-per-decade", po::value<double>(&c.samples_per_decade)->default_value(20.0),
+        "log sampling")(
+        "sample-interval", po::value<double>(&c.sample_interval)->default_value(100.0),
+        "linear sampling, tau0")("mu-window", po::value<double>(&c.mu_window)->default_value(100.0),
+                                 "mean mu over this window before t_c")(
+        "threads", po::value<int>()->default_value(1),
+        "OpenMP threads (results are identical for any count)")(
+        "timeseries", po::value<std::string>(), "write the time series to this TSV file")(
+        "header", "print the TSV header line before the record")(
+        "progress", "progress with ETA on stderr (default: when stderr is a terminal)");
+    return d;
+}
+
+sim::ReferencePolicy parse_reference(const std::string& s) {
+    for (auto p : {sim::ReferencePolicy::fixed, sim::ReferencePolicy::flip_consistent,
+                   sim::ReferencePolicy::reset_every, sim::ReferencePolicy::current})
+        if (s == sim::to_string(p))
+            return p;
+    throw ConfigError("--reference must be fixed, flip_consistent, reset_every or current (got " +
+                      s + ")");
+}
+
+std::string parameters_line(const sim::RunConfig& c) {
+    const auto& ct = c.sim.contact;
+    auto f = [](double v) { return cli::format_number(v); };
+    std::ostringstream os;
+    os << "simulate " << kVersion << " n=" << c.n << " width=" << f(c.width)
+       << " phi0=" << f(c.phi0) << " seed=" << c.seed << " mu_s=" << f(ct.mu_s)
+       << " k_n=" << f(ct.k_n) << " k_t=" << f(ct.k_t) << " gamma_n=" << f(ct.gamma_n)
+       << " gamma_t=" << f(ct.gamma_t)
+       << " torque_arm=" << (ct.torque_arm == sim::TorqueArm::radius ? "radius" : "contact_point")
+       << " dt=" << f(c.sim.dt) << " skin=" << f(c.sim.skin) << " p_a=" << f(c.p_a)
+       << " tau_a=" << f(c.tau_a) << " cell_mass=" << f(sim::ArrestRun::cell_mass(c))
+       << " cell_damping=" << f(c.cell_damping) << " reference=" << sim::to_string(c.reference)
+       << " t_max=" << f(c.t_max) << " gamma_dot_min=" << f(c.arrest.gamma_dot_min)
+       << " hold_time=" << f(c.hold_time) << " mu_window=" << f(c.mu_window);
+    return os.str();
+}
+
+std::string timeseries_text(const sim::ArrestRun& run) {
+    std::string out = "# " + parameters_line(run.config()) + "\n";
+    out += "t\tgamma_dot\tvolumetric_rate\tgamma_dot_full\tphi\tp\ttau\tmu\tZ\tsliding_fraction\t"
+           "ke_translational\tke_rotational";
+    for (const char* m : {"h", "cauchy", "pk2"})
+        for (const char* ij : {"xx", "xy", "xz", "yy", "yz", "zz"}) {
+            out += '\t';
+            out += m;
+            out += '_';
+            out += ij;
+        }
+    out += "\n";
+    const int idx[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+    for (const auto& s : run.samples()) {
+        const double v[] = {
+            s.t,  s.gamma_dot, s.volumetric_rate,  s.gamma_dot_full,   s.phi,          s.p, s.tau,
+            s.mu, s.Z,         s.sliding_fraction, s.ke_translational, s.ke_rotational};
+        for (std::size_t k = 0; k < std::size(v); ++k) {
+            if (k)
+                out += '\t';
+            out += cli::format_number(v[k]);
+        }
+        for (const sim::Mat3* m : {&s.h, &s.cauchy, &s.pk2})
+            for (const auto& e : idx) {
+                out += '\t';
+                out += cli::format_number((*m)(e[0], e[1]));
+            }
+        out += '\n';
+    }
+    return out;
+}
+
+int body(int argc, char** argv) {
+    sim::RunConfig config;
+    std::uint64_t seed = 1;
+    po::options_description general("General");
+    general.add_options()("help,h", "this help")("version", "print the version")(
+        "scene", po::value<std::string>(),
+        "INI scene file with any of the options below (key = value)");
+    po::options_description model = options_of(config, seed);
+    po::options_description all;
+    all.add(general).add(model);
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, all), vm);
+    if (vm.count("help")) {
+        std::cout
+            << "usage: simulate [--scene FILE] [options]\n"
+               "One run of the paper's protocol; prints one TSV record:\n  "
+            << kRecordColumns
+            << "\nt_c is the arrest time, or the end time of a censored run (arrested = 0).\n"
+               "Exit codes: 0 finished (arrested or censored), 2 bad input, 1 blown-up run.\n\n"
+            << general << "\n"
+            << model;
+        return cli::kExitOk;
+    }
+    if (vm.count("version")) {
+        std::cout << "simulate (flowarrest) " << kVersion << "\n";
+        return cli::kExitOk;
+    }
+    if (vm.count("scene")) {
+        const std::string path = vm["scene"].as<std::string>();
+        std::ifstream in(path);
+        if (!in)
+            throw ConfigError("scene " + path + ": cannot open for reading");
+        try {
+            po::store(po::parse_config_file(in, model, false), vm); // command line wins
+        } catch (const po::error& e) {
+            throw ConfigError("scene " + path + ": " + e.what());
+        }
+    }
+    po::notify(vm);
+    config.seed = seed;
+    auto& ct = config.sim.contact;
+    ct.k_t = vm["k-t-ratio"].as<double>() * ct.k_n;
+    ct.gamma_t = vm["gamma-t-ratio"].as<double>() * ct.gamma_n;
+    const std::string arm = vm["torque-arm"].as<std::string>();
+    if (arm == "radius")
+        ct.torque_arm = sim::TorqueArm::radius;
+    else if (arm == "contact_point")
+        ct.torque_arm = sim::TorqueArm::contact_point;
+    else
+        throw ConfigError("--torque-arm must be radius or contact_point (got " + arm + ")");
+    config.reference = parse_reference(vm["reference"].as<std::string>());
+    const std::string sampling = vm["sampling"].as<std::string>();
+    if (sampling == "log")
+        config.sampling = sim::Sampling::logarithmic;
+    else if (sampling == "linear")
+        config.sampling = sim::Sampling::linear;
+    else
+        throw ConfigError("--sampling must be log or linear (got " + sampling + ")");
+    const int threads = vm["threads"].as<int>();
+    if (threads < 1)
+        throw ConfigError("--threads must be >= 1 (got " + std::to_string(threads) + ")");
+    omp_set_num_threads(threads);
+    throw_if_invalid(config.validate());
+
+    sim::ArrestRun run(config);
+    const bool progress = vm.count("progress") || isatty(STDERR_FILENO);
+    auto last = std::chrono::steady_clock::now();
+    const auto start = last;
+    auto report = [&]() {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last < std::chrono::seconds(2))
+            return false;
+        last = now;
+        const double t = run.simulation().time();
+        const double elapsed = std::chrono::duration<double>(now - start).count();
+        const auto& s = run.samples().back();
+        std::fprintf(stderr,
+                     "simulate: t %.4g / %.4g (%.1f%%), gamma_dot %.3g, phi %.4f, ETA %.0f s\n", t,
+                     config.t_max, 100.0 * t / config.t_max, s.gamma_dot, s.phi,
+                     elapsed * (config.t_max - t) / std::max(t, 1e-300));
+        return false;
+    };
+    run.advance(progress ? std::function<bool()>(report) : nullptr, 1000);
+    const sim::RunResult r = run.result();
+
+    if (vm.count("timeseries"))
+        cli::write_output(vm["timeseries"].as<std::string>(), timeseries_text(run));
+    std::ostringstream out;
+    if (vm.count("header"))
+        out << "# simulate " << kVersion << "\n" << kRecordColumns << "\n";
+    const double t_c = r.arrested ? r.t_c : r.t_end;
+    out << cli::format_number(ct.mu_s) << '\t' << cli::format_number(config.tau_a) << '\t'
+        << cli::format_number(config.p_a) << '\t' << config.n << '\t' << config.seed << '\t'
+        << (r.arrested ? 1 : 0) << '\t' << cli::format_number(t_c) << '\t'
+        << cli::format_number(r.t_max) << '\t' << cli::format_number(r.mu) << '\t'
+        << cli::format_number(r.phi) << '\t' << cli::format_number(r.Z) << '\t' << r.steps << '\t'
+        << cli::format_number(r.wall_seconds) << '\n';
+    cli::write_output("-", out.str());
+    return cli::kExitOk;
+}
+
+} // namespace
+
+int main(int argc, char** argv) { return cli::run_main("simulate", body, argc, argv); }

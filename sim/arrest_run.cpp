@@ -1,0 +1,206 @@
+#include "sim/arrest_run.hpp"
+
+#include "common/errors.hpp"
+
+#include "sim/observables.hpp"
+#include "sim/preparation.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace flowarrest::sim {
+
+namespace {
+std::string problem(const char* name, double value, const char* requirement) {
+    std::ostringstream os;
+    os.precision(17);
+    os << name << " must be " << requirement << " (got " << value << ")";
+    return os.str();
+}
+} // namespace
+
+std::vector<std::string> RunConfig::validate() const {
+    auto problems = PolydispersityParams{n, width, 1.0}.validate();
+    for (auto& p : sim.validate())
+        problems.push_back(p);
+    for (auto& p : arrest.validate())
+        problems.push_back(p);
+    if (!(phi0 > 0.0 && phi0 <= 0.3))
+        problems.push_back(problem("phi0", phi0, "in (0, 0.3] (random insertion)"));
+    if (!(std::isfinite(p_a) && p_a > 0.0))
+        problems.push_back(problem("p_a", p_a, "> 0"));
+    if (!std::isfinite(tau_a))
+        problems.push_back(problem("tau_a", tau_a, "finite"));
+    if (!(std::isfinite(cell_mass_factor) && cell_mass_factor > 0.0))
+        problems.push_back(problem("cell_mass_factor", cell_mass_factor, "> 0"));
+    if (!(std::isfinite(cell_damping) && cell_damping >= 0.0))
+        problems.push_back(problem("cell_damping", cell_damping, ">= 0"));
+    if (!(std::isfinite(t_max) && t_max > 0.0))
+        problems.push_back(problem("t_max", t_max, "> 0"));
+    if (!(std::isfinite(hold_time) && hold_time >= 0.0))
+        problems.push_back(problem("hold_time", hold_time, ">= 0"));
+    if (!(samples_per_decade > 0.0 && std::isfinite(samples_per_decade)))
+        problems.push_back(problem("samples_per_decade", samples_per_decade, "> 0"));
+    if (!(sample_interval > 0.0 && std::isfinite(sample_interval)))
+        problems.push_back(problem("sample_interval", sample_interval, "> 0"));
+    if (!(mu_window >= 0.0 && std::isfinite(mu_window)))
+        problems.push_back(problem("mu_window", mu_window, ">= 0"));
+    if (mu_every < 1)
+        problems.push_back(problem("mu_every", static_cast<double>(mu_every), ">= 1"));
+    return problems;
+}
+
+double ArrestRun::cell_mass(const RunConfig& c) {
+    // METHOD.md 4.4: W = N m l^2 with l the edge of the jammed cell (phi ~ 0.6), so that the
+    // cell responds on the acoustic crossing time of the sample.
+    const double nd = static_cast<double>(c.n);
+    const double edge = std::cbrt(nd * std::numbers::pi / 6.0 * mean_cubed_diameter(c.width) / 0.6);
+    return c.cell_mass_factor * nd * edge * edge;
+}
+
+ArrestRun::ArrestRun(const RunConfig& config) : config_(config), detector_(config.arrest) {
+    throw_if_invalid(config_.validate());
+    Particles p = make_polydisperse({config_.n, config_.width, 1.0}, config_.seed);
+    const Cell cell = Cell::cube(cube_edge_for_packing_fraction(p, config_.phi0));
+    // Positions from a stream of their own, so that the diameters do not depend on them.
+    random_insertion(p, cell, config_.seed ^ 0x5eed5eed5eed5eedULL);
+    CellDynamicsParams cp;
+    cp.applied_stress = CellDynamicsParams::paper_stress(config_.p_a, config_.tau_a);
+    cp.mass_w = cell_mass(config_);
+    cp.damping = config_.cell_damping;
+    cp.reference = config_.reference;
+    cp.reset_interval = config_.reference_reset_interval;
+    auto driver = std::make_unique<ParrinelloRahman>(cp, cell.h());
+    driver_ = driver.get();
+    solid_volume_ = solid_volume(p);
+    sim_ = std::make_unique<Simulation>(std::move(p), cell, config_.sim, std::move(driver));
+    record_sample();
+}
+
+RunSample ArrestRun::sample_now() const {
+    const Simulation& s = *sim_;
+    RunSample r;
+    r.t = s.time();
+    const Mat3& L = s.cell().velocity_gradient();
+    r.gamma_dot = shear_rate_invariant(L);
+    r.volumetric_rate = volumetric_rate(L);
+    const Mat3 D = strain_rate_tensor(L);
+    r.gamma_dot_full = std::sqrt(2.0 * D.cwiseProduct(D).sum());
+    r.phi = packing_fraction(s.particles(), s.cell());
+    r.cauchy = s.stress();
+    const StressInvariants inv = stress_invariants(r.cauchy);
+    r.p = inv.p;
+    r.tau = inv.tau;
+    r.mu = inv.mu;
+    r.Z = coordination_number(s.force_sums().contacts, s.particles().size());
+    r.sliding_fraction = s.force_sums().contacts ? static_cast<double>(s.force_sums().sliding) /
+                                                       static_cast<double>(s.force_sums().contacts)
+                                                 : 0.0;
+    r.ke_translational = translational_kinetic_energy(s.particles());
+    r.ke_rotational = rotational_kinetic_energy(s.particles());
+    r.h = s.cell().h();
+    // The measured stress pulled back to the reference cell, in the PK2 sense of the control:
+    // S = p_a I + J F^-1 (sigma - p_a I) F^-T.
+    const Mat3 F = r.h * driver_->reference_cell().inverse();
+    const Mat3 F_inv = F.inverse();
+    const double p_a = driver_->applied_pressure();
+    r.pk2 = p_a * Mat3::Identity() +
+            F.determinant() * F_inv * (r.cauchy - p_a * Mat3::Identity()) * F_inv.transpose();
+    return r;
+}
+
+void ArrestRun::record_sample() {
+    samples_.push_back(sample_now());
+    ++sample_index_;
+}
+
+double ArrestRun::next_sample_time() const {
+    if (config_.sampling == Sampling::linear)
+        return static_cast<double>(sample_index_) * config_.sample_interval;
+    // Sample 0 is t = 0; then t = 10^((k - 1) / samples_per_decade) tau0 for k >= 1.
+    return std::pow(10.0, static_cast<double>(sample_index_ - 1) / config_.samples_per_decade);
+}
+
+bool ArrestRun::advance(const std::function<bool()>& pause, long pause_check_steps) {
+    const double start = omp_get_wtime();
+    Simulation& s = *sim_;
+    while (!finished_) {
+        s.step();
+        const double t = s.time();
+        const Mat3& L = s.cell().velocity_gradient();
+        const double gamma_dot = shear_rate_invariant(L);
+        if (s.step_count() % config_.mu_every == 0) {
+            mu_history_.emplace_back(t, stress_invariants(s.stress()).mu);
+            while (!mu_history_.empty() && mu_history_.front().first < t - config_.mu_window)
+                mu_history_.pop_front();
+        }
+        const bool was_arrested = detector_.arrested();
+        const bool arrested = detector_.update(t, gamma_dot, solid_volume_ / s.cell().volume());
+        if (arrested && !was_arrested) {
+            double sum = 0.0;
+            for (const auto& [tt, mu] : mu_history_)
+                sum += mu;
+            mu_at_arrest_ = mu_history_.empty() ? stress_invariants(s.stress()).mu
+                                                : sum / static_cast<double>(mu_history_.size());
+            mu_window_used_ = mu_history_.empty() ? 0.0 : t - mu_history_.front().first;
+            record_sample(); // the state at t_c
+        }
+        if (t >= next_sample_time())
+            record_sample();
+        const bool done_arrested = arrested && t >= *detector_.t_c() + config_.hold_time;
+        const bool done_censored = t >= config_.t_max - 0.5 * config_.sim.dt;
+        if (done_arrested || done_censored) {
+            if (samples_.back().t != t)
+                record_sample();
+            finished_ = true;
+        }
+        if (pause && s.step_count() % pause_check_steps == 0 && pause())
+            break;
+    }
+    wall_seconds_ += omp_get_wtime() - start;
+    return finished_;
+}
+
+void ArrestRun::extend(double t_max) {
+    if (!(t_max > config_.t_max))
+        throw ConfigError(problem("t_max of the extension", t_max, "> the run's t_max"));
+    config_.t_max = t_max;
+    if (!detector_.arrested())
+        finished_ = false;
+}
+
+RunResult ArrestRun::result() const {
+    RunResult r;
+    r.arrested = detector_.arrested();
+    r.t_c = detector_.t_c().value_or(0.0);
+    r.t_c_sustained = detector_.t_c_sustained().value_or(-1.0);
+    r.t_end = sim_->time();
+    r.t_max = config_.t_max;
+    r.steps = sim_->step_count();
+    const RunSample now = sample_now();
+    if (r.arrested) {
+        r.mu = mu_at_arrest_;
+        r.mu_window_used = mu_window_used_;
+        // phi and Z at t_c: the sample recorded at arrest.
+        for (const auto& smp : samples_)
+            if (smp.t == r.t_c) {
+                r.phi = smp.phi;
+                r.Z = smp.Z;
+            }
+    } else {
+        double sum = 0.0;
+        for (const auto& [tt, mu] : mu_history_)
+            sum += mu;
+        r.mu = mu_history_.empty() ? now.mu : sum / static_cast<double>(mu_history_.size());
+        r.mu_window_used = mu_history_.empty() ? 0.0 : r.t_end - mu_history_.front().first;
+        r.phi = now.phi;
+        r.Z = now.Z;
+    }
+    r.wall_seconds = wall_seconds_;
+    return r;
+}
+
+} // namespace flowarrest::sim

@@ -1,0 +1,100 @@
+#pragma once
+// arrest_run: the paper's protocol as one object. A dilute random packing (phi0) in a cubic
+// cell under the applied stress S = p_a I + tau_a (e_x e_y^T + e_y e_x^T), driven by the
+// Parrinello-Rahman cell, run until arrest (gamma_dot < gamma_dot_min, then an optional hold)
+// or until t_max (right-censored). Samples a time series on a linear or logarithmic grid.
+#include "sim/arrest.hpp"
+#include "sim/cell_dynamics.hpp"
+#include "sim/simulation.hpp"
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace flowarrest::sim {
+
+enum class Sampling { logarithmic, linear };
+
+struct RunConfig {
+    long n = 1000;                 // particles
+    double width = 0.1;            // polydispersity: diameters in [(1-w) d, (1+w) d]
+    double phi0 = 0.05;            // initial packing fraction (PRL)
+    std::uint64_t seed = 1;        // positions and diameters
+    SimulationParams sim;          // contact model, dt, skin, ...
+    double p_a = 1e-4;             // applied pressure, k_n/d (PRL)
+    double tau_a = 0.0;            // applied shear stress S_xy, k_n/d
+    double cell_mass_factor = 1.0; // W = factor N m l^2, l = (N pi <D^3> / (6 x 0.6))^(1/3)
+    double cell_damping = 0.0;     // 1/tau0
+    ReferencePolicy reference = ReferencePolicy::fixed;
+    long reference_reset_interval = 1000;
+    double t_max = 2e5;     // tau0 (PRL: 1e7 steps of 0.02)
+    double hold_time = 0.0; // tau0 to keep integrating after t_c (0: stop at t_c)
+    ArrestParams arrest;
+    Sampling sampling = Sampling::logarithmic;
+    double samples_per_decade = 20.0; // logarithmic sampling, from t = 1 tau0
+    double sample_interval = 100.0;   // linear sampling, tau0
+    double mu_window = 100.0;         // tau0: mu of a run = mean of mu over this window before t_c
+    long mu_every = 10;               // steps between the mu samples of that window
+    std::vector<std::string> validate() const;
+};
+
+struct RunSample {
+    double t, gamma_dot, volumetric_rate, gamma_dot_full, phi, p, tau, mu, Z, sliding_fraction;
+    double ke_translational, ke_rotational;
+    Mat3 h, cauchy, pk2;
+};
+
+struct RunResult {
+    bool arrested = false;
+    double t_c = 0;            // arrest time (valid when arrested)
+    double t_c_sustained = -1; // first t below threshold for sustain_time; -1 if not seen
+    double t_end = 0;          // time reached
+    double t_max = 0;
+    long steps = 0;
+    double mu = 0, phi = 0, Z = 0; // at arrest (mu: window mean) or at the end
+    double mu_window_used = 0;     // the time span the mu mean covered
+    double wall_seconds = 0;
+};
+
+class ArrestRun {
+  public:
+    explicit ArrestRun(const RunConfig& config);
+
+    // Advances until the run is finished or pause() returns true (asked every
+    // pause_check_steps steps, e.g. for checkpoints or signals). Returns finished().
+    bool advance(const std::function<bool()>& pause = nullptr, long pause_check_steps = 1000);
+    bool finished() const { return finished_; }
+    // Extends a finished censored run to a later t_max.
+    void extend(double t_max);
+
+    RunResult result() const;
+    const std::vector<RunSample>& samples() const { return samples_; }
+    const RunConfig& config() const { return config_; }
+    const Simulation& simulation() const { return *sim_; }
+    const ParrinelloRahman& cell_driver() const { return *driver_; }
+    const ArrestDetector& detector() const { return detector_; }
+
+    static double cell_mass(const RunConfig& config);
+
+  private:
+    RunSample sample_now() const;
+    void record_sample();
+    double next_sample_time() const;
+
+    RunConfig config_;
+    std::unique_ptr<Simulation> sim_;
+    const ParrinelloRahman* driver_ = nullptr; // owned by sim_
+    ArrestDetector detector_;
+    std::vector<RunSample> samples_;
+    std::deque<std::pair<double, double>> mu_history_; // (t, mu) over the last mu_window
+    double solid_volume_ = 0;                          // constant: phi = solid_volume_ / V
+    long sample_index_ = 0;
+    bool finished_ = false;
+    double wall_seconds_ = 0;
+    double mu_at_arrest_ = 0, mu_window_used_ = 0;
+};
+
+} // namespace flowarrest::sim
