@@ -20,6 +20,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(GSL REQUIRED)
 find_package(NLopt REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS CXX)
 
 # One place for warnings; every project target links it.
 add_library(flowarrest_warnings INTERFACE)

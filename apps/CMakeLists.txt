@@ -8,7 +8,7 @@ target_link_libraries(flowarrest_cli PUBLIC Boost::program_options
     PRIVATE flowarrest_warnings flowarrest_optimise)
 
 add_executable(postprocess postprocess.cpp postprocess_commands.cpp)
-target_link_libraries(postprocess PRIVATE flowarrest::analysis flowarrest_cli
+target_link_libraries(postprocess PRIVATE flowarrest::analysis flowarrest::sim flowarrest_cli
     flowarrest_warnings flowarrest_optimise)
 
 add_executable(simulate simulate.cpp)

@@ -5,6 +5,7 @@
 
 #include "apps/cli.hpp"
 #include "apps/postprocess_commands.hpp"
+#include "sim/trajectory_io.hpp"
 #include "sim/version.hpp"
 
 #include <boost/program_options.hpp>
@@ -26,7 +27,7 @@ Subcommands (one sample of arrest times; FILE is numbers one per line, TSV or CS
   survival    Kaplan-Meier survival function C(t_c) with a Greenwood band
   bootstrap   mean t_c and Delta = std/mean with percentile and BCa intervals
 Subcommands over tables:
-  ensemble    simulate's TSV records grouped by (mu_s, tau_a): one row per group
+  ensemble    simulate's TSV records or HDF5 run files grouped by (mu_s, tau_a)
   powerlaw    fit tbar - t0 = A (mu_c - mu)^-alpha per mu_s (reads ensemble's output)
 
 Censoring: a column 'arrested' (1 = arrested at t, 0 = still flowing at t) wherever present,
@@ -34,6 +35,36 @@ or --t-max T (times >= T are censored at T). Output: TSV with one header line (-
 JSON); numbers read back exactly; NA marks an undefined value.
 Exit codes: 0 success, 2 usage error, 1 bad input or failed fit.
 )";
+
+// A text table, or simulate's HDF5 run file as a one-row table of its record.
+analysis::Table load_table(const std::string& path) {
+    if (path == "-" || !sim::is_hdf5_file(path))
+        return analysis::read_table_file(path);
+    const sim::RunRecord r = sim::read_run_record(path);
+    analysis::Table t;
+    t.source = path;
+    t.columns = {"mu_s",  "tau_a", "p_a", "N", "seed",  "arrested", "t_c",
+                 "t_max", "mu",    "phi", "Z", "steps", "wall_s"};
+    const double row[] = {r.mu_s,
+                          r.tau_a,
+                          r.p_a,
+                          static_cast<double>(r.n),
+                          static_cast<double>(r.seed),
+                          r.arrested ? 1.0 : 0.0,
+                          r.t_c,
+                          r.t_max,
+                          r.mu,
+                          r.phi,
+                          r.Z,
+                          static_cast<double>(r.steps),
+                          r.wall_seconds};
+    for (double v : row)
+        t.values.push_back({v});
+    t.lines = {1};
+    t.first_bad_row.assign(t.columns.size(), -1);
+    t.first_bad_text.assign(t.columns.size(), "");
+    return t;
+}
 
 int body(int argc, char** argv) {
     if (argc < 2)
@@ -122,7 +153,7 @@ int body(int argc, char** argv) {
     if (command == "ensemble") {
         std::vector<analysis::Table> tables;
         for (const auto& f : files)
-            tables.push_back(analysis::read_table_file(f));
+            tables.push_back(load_table(f));
         table = postprocess::ensemble_command(tables, boot);
         comment << " resamples=" << boot.resamples << " seed=" << boot.seed;
     } else if (command == "powerlaw") {
@@ -146,8 +177,7 @@ int body(int argc, char** argv) {
             options.t0_value = vm["fix-t0"].as<double>();
         }
         options.confidence = vm["ci-level"].as<double>();
-        table =
-            postprocess::powerlaw_command(analysis::read_table_file(files[0]), columns, options);
+        table = postprocess::powerlaw_command(load_table(files[0]), columns, options);
         comment << " residuals=" << residuals;
     } else {
         postprocess::SampleColumns columns;
@@ -155,7 +185,7 @@ int body(int argc, char** argv) {
         columns.arrested = vm["arrested-column"].as<std::string>();
         if (vm.count("t-max"))
             columns.t_max = vm["t-max"].as<double>();
-        const auto s = postprocess::extract_sample(analysis::read_table_file(files[0]), columns);
+        const auto s = postprocess::extract_sample(load_table(files[0]), columns);
         if (command == "lognormal") {
             table = postprocess::lognormal_command(s);
         } else if (command == "compare") {

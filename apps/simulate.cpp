@@ -5,6 +5,7 @@
 
 #include "apps/cli.hpp"
 #include "sim/arrest_run.hpp"
+#include "sim/trajectory_io.hpp"
 #include "sim/version.hpp"
 
 #include <boost/program_options.hpp>
@@ -72,6 +73,8 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
                                  "mean mu over this window before t_c")(
         "threads", po::value<int>()->default_value(1),
         "OpenMP threads (results are identical for any count)")(
+        "out", po::value<std::string>(),
+        "write the run file (HDF5, H5MD layout; docs/simulate.md)")(
         "timeseries", po::value<std::string>(), "write the time series to this TSV file")(
         "header", "print the TSV header line before the record")(
         "progress", "progress with ETA on stderr (default: when stderr is a terminal)");
@@ -87,21 +90,47 @@ sim::ReferencePolicy parse_reference(const std::string& s) {
                       s + ")");
 }
 
-std::string parameters_line(const sim::RunConfig& c) {
+sim::ParameterList parameter_list(const sim::RunConfig& c) {
     const auto& ct = c.sim.contact;
     auto f = [](double v) { return cli::format_number(v); };
-    std::ostringstream os;
-    os << "simulate " << kVersion << " n=" << c.n << " width=" << f(c.width)
-       << " phi0=" << f(c.phi0) << " seed=" << c.seed << " mu_s=" << f(ct.mu_s)
-       << " k_n=" << f(ct.k_n) << " k_t=" << f(ct.k_t) << " gamma_n=" << f(ct.gamma_n)
-       << " gamma_t=" << f(ct.gamma_t)
-       << " torque_arm=" << (ct.torque_arm == sim::TorqueArm::radius ? "radius" : "contact_point")
-       << " dt=" << f(c.sim.dt) << " skin=" << f(c.sim.skin) << " p_a=" << f(c.p_a)
-       << " tau_a=" << f(c.tau_a) << " cell_mass=" << f(sim::ArrestRun::cell_mass(c))
-       << " cell_damping=" << f(c.cell_damping) << " reference=" << sim::to_string(c.reference)
-       << " t_max=" << f(c.t_max) << " gamma_dot_min=" << f(c.arrest.gamma_dot_min)
-       << " hold_time=" << f(c.hold_time) << " mu_window=" << f(c.mu_window);
-    return os.str();
+    return {{"n", std::to_string(c.n)},
+            {"width", f(c.width)},
+            {"phi0", f(c.phi0)},
+            {"seed", std::to_string(c.seed)},
+            {"mu_s", f(ct.mu_s)},
+            {"k_n", f(ct.k_n)},
+            {"k_t", f(ct.k_t)},
+            {"gamma_n", f(ct.gamma_n)},
+            {"gamma_t", f(ct.gamma_t)},
+            {"torque_arm", ct.torque_arm == sim::TorqueArm::radius ? "radius" : "contact_point"},
+            {"dt", f(c.sim.dt)},
+            {"skin", f(c.sim.skin)},
+            {"sort_interval", std::to_string(c.sim.sort_interval)},
+            {"max_overlap_ratio", f(c.sim.max_overlap_ratio)},
+            {"p_a", f(c.p_a)},
+            {"tau_a", f(c.tau_a)},
+            {"cell_mass_factor", f(c.cell_mass_factor)},
+            {"cell_mass", f(sim::ArrestRun::cell_mass(c))},
+            {"cell_damping", f(c.cell_damping)},
+            {"reference", sim::to_string(c.reference)},
+            {"reference_reset_interval", std::to_string(c.reference_reset_interval)},
+            {"t_max", f(c.t_max)},
+            {"hold_time", f(c.hold_time)},
+            {"gamma_dot_min", f(c.arrest.gamma_dot_min)},
+            {"mobile_gamma_dot", f(c.arrest.mobile_gamma_dot)},
+            {"mobile_phi", f(c.arrest.mobile_phi)},
+            {"sustain_time", f(c.arrest.sustain_time)},
+            {"mu_window", f(c.mu_window)},
+            {"sampling", c.sampling == sim::Sampling::linear ? "linear" : "log"},
+            {"samples_per_decade", f(c.samples_per_decade)},
+            {"sample_interval", f(c.sample_interval)}};
+}
+
+std::string parameters_line(const sim::RunConfig& c) {
+    std::string out = std::string("simulate ") + kVersion;
+    for (const auto& [k, v] : parameter_list(c))
+        out += " " + k + "=" + v;
+    return out;
 }
 
 std::string timeseries_text(const sim::ArrestRun& run) {
@@ -169,7 +198,11 @@ int body(int argc, char** argv) {
         if (!in)
             throw ConfigError("scene " + path + ": cannot open for reading");
         try {
-            po::store(po::parse_config_file(in, model, false), vm); // command line wins
+            const auto parsed = po::parse_config_file(in, model, false);
+            po::variables_map
+                scene_only; // converts every value, even those the command line overrides
+            po::store(parsed, scene_only);
+            po::store(parsed, vm); // values already given on the command line win
         } catch (const po::error& e) {
             throw ConfigError("scene " + path + ": " + e.what());
         }
@@ -221,6 +254,8 @@ int body(int argc, char** argv) {
     run.advance(progress ? std::function<bool()>(report) : nullptr, 1000);
     const sim::RunResult r = run.result();
 
+    if (vm.count("out"))
+        sim::write_run_file(vm["out"].as<std::string>(), run, parameter_list(config), kVersion);
     if (vm.count("timeseries"))
         cli::write_output(vm["timeseries"].as<std::string>(), timeseries_text(run));
     std::ostringstream out;

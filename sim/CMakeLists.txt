@@ -12,6 +12,7 @@ add_library(flowarrest_sim SHARED
     observables.cpp
     preparation.cpp
     simulation.cpp
+    trajectory_io.cpp
 )
 add_library(flowarrest::sim ALIAS flowarrest_sim)
 target_include_directories(flowarrest_sim PUBLIC
@@ -21,3 +22,7 @@ target_include_directories(flowarrest_sim PUBLIC
 target_link_libraries(flowarrest_sim
     PUBLIC Eigen3::Eigen
     PRIVATE OpenMP::OpenMP_CXX flowarrest_warnings flowarrest_optimise)
+# HDF5 stays inside trajectory_io.cpp.
+target_include_directories(flowarrest_sim SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(flowarrest_sim PRIVATE ${HDF5_DEFINITIONS})
+target_link_libraries(flowarrest_sim PRIVATE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})

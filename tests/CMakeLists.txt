@@ -17,11 +17,11 @@ target_link_libraries(flowarrest_test_support PUBLIC flowarrest::sim
     PRIVATE flowarrest_warnings flowarrest_optimise)
 target_include_directories(flowarrest_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-foreach(t contact_model cell neighbor_list particles simulation cell_dynamics)
+foreach(t contact_model cell neighbor_list particles simulation cell_dynamics arrest)
     flowarrest_test(${t}_test sim/${t}_test.cpp)
     target_link_libraries(${t}_test PRIVATE flowarrest_test_support)
 endforeach()
-foreach(t collision conservation skewed_cell determinism)
+foreach(t collision conservation skewed_cell determinism stress_control)
     flowarrest_test(${t}_test physics/${t}_test.cpp)
     target_link_libraries(${t}_test PRIVATE flowarrest_test_support)
 endforeach()
@@ -48,3 +48,9 @@ target_link_libraries(postprocess_cli_test PRIVATE GTest::gtest GTest::gtest_mai
 target_compile_definitions(postprocess_cli_test PRIVATE POSTPROCESS_BIN="$<TARGET_FILE:postprocess>")
 add_dependencies(postprocess_cli_test postprocess)
 gtest_discover_tests(postprocess_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(simulate_cli_test cli/simulate_cli_test.cpp)
+target_link_libraries(simulate_cli_test PRIVATE flowarrest::sim GTest::gtest GTest::gtest_main flowarrest_warnings)
+target_compile_definitions(simulate_cli_test PRIVATE SIMULATE_BIN="$<TARGET_FILE:simulate>")
+add_dependencies(simulate_cli_test simulate)
+gtest_discover_tests(simulate_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,45 @@
+#pragma once
+// trajectory_io: the run file (HDF5, H5MD conventions). The only unit that includes HDF5.
+//
+//   /h5md                     attrs version = [1, 1]; groups author, creator (name, version)
+//   /particles/all/box        attrs dimension = 3, boundary = periodic x3
+//   /particles/all/box/edges  {step, time, value[T][3][3]}: the cell matrix h per frame
+//   /observables/<name>       {step, time, value[T] or value[T][3][3]} for gamma_dot,
+//                             volumetric_rate, gamma_dot_full, phi, p, tau, mu, Z,
+//                             sliding_fraction, ke_translational, ke_rotational,
+//                             cauchy_stress, pk2_stress
+//   /parameters               one attribute per parameter, the seed, the program version
+//   /result                   attrs arrested, t_c, t_c_sustained, t_end, t_max, steps, mu, phi,
+//                             Z, mu_window, wall_seconds, and the record fields mu_s, tau_a,
+//                             p_a, N, seed
+// Files are written to <path>.tmp and renamed, so a crash never leaves a partial file.
+#include "sim/arrest_run.hpp"
+
+#include <map>
+#include <string>
+
+namespace flowarrest::sim {
+
+// Parameters as text, in the order they should be shown (name -> value).
+using ParameterList = std::vector<std::pair<std::string, std::string>>;
+
+void write_run_file(const std::string& path, const ArrestRun& run, const ParameterList& parameters,
+                    const std::string& program_version);
+
+// The fields of simulate's TSV record, read back from a run file.
+struct RunRecord {
+    double mu_s = 0, tau_a = 0, p_a = 0;
+    long n = 0;
+    unsigned long long seed = 0;
+    bool arrested = false;
+    double t_c = 0, t_max = 0, mu = 0, phi = 0, Z = 0;
+    long steps = 0;
+    double wall_seconds = 0;
+};
+// Throws IoError naming the file and what is missing.
+RunRecord read_run_record(const std::string& path);
+
+// True when the file starts with the HDF5 signature.
+bool is_hdf5_file(const std::string& path);
+
+} // namespace flowarrest::sim

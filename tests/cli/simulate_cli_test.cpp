@@ -1,0 +1,128 @@
+// simulate as a user runs it: exit codes, one-line errors, no output file on failure,
+// bit-identical runs per seed, the HDF5 run file and its record.
+#include "sim/trajectory_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+struct Result {
+    int code;
+    std::string out, err;
+};
+
+class SimulateCli : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("flowarrest_sim_cli_" +
+                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    Result run(const std::string& args) {
+        const std::string cmd = std::string(SIMULATE_BIN) + " " + args + " > " +
+                                (dir_ / "out").string() + " 2> " + (dir_ / "err").string();
+        const int status = std::system(cmd.c_str());
+        return {WEXITSTATUS(status), slurp(dir_ / "out"), slurp(dir_ / "err")};
+    }
+    fs::path file(const std::string& name, const std::string& text) {
+        std::ofstream(dir_ / name) << text;
+        return dir_ / name;
+    }
+    fs::path dir_;
+};
+
+int lines(const std::string& s) {
+    int n = 0;
+    for (char c : s)
+        n += c == '\n';
+    return n;
+}
+
+// A run of a few hundred steps: 100 spheres to t = 20.
+const std::string kQuick = "--n 100 --t-max 20 --mu-s 0.5 ";
+
+} // namespace
+
+TEST_F(SimulateCli, HelpListsEveryOptionWithItsDefault) {
+    const Result r = run("--help");
+    EXPECT_EQ(r.code, 0);
+    for (const char* o : {"--scene", "--n", "--mu-s", "--tau", "--p", "--phi0", "--dt", "--seed",
+                          "--t-max", "--out", "--header", "--progress", "--cell-damping"})
+        EXPECT_NE(r.out.find(o), std::string::npos) << o;
+    const Result v = run("--version");
+    EXPECT_EQ(v.code, 0);
+    EXPECT_EQ(v.out.rfind("simulate (flowarrest) ", 0), 0u);
+}
+
+TEST_F(SimulateCli, BadInputGivesOneLineExitTwoAndNoFile) {
+    const fs::path out = dir_ / "run.h5";
+    const fs::path unknown_key = file("unknown.ini", "n = 100\nbogus = 1\n");
+    const fs::path bad_value = file("bad.ini", "n = many\n");
+    for (const std::string& args :
+         {std::string("--mu-s -0.1"), std::string("--n 0"), std::string("--dt 0"),
+          std::string("--p -1"), std::string("--width 1.5"), std::string("--reference sideways"),
+          std::string("--no-such-option 1"), "--scene " + unknown_key.string(),
+          "--scene " + bad_value.string(), "--scene " + (dir_ / "missing.ini").string()}) {
+        const Result r = run(kQuick + args + " --out " + out.string());
+        EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+        EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
+        EXPECT_EQ(r.err.rfind("simulate: error: ", 0), 0u) << r.err;
+        EXPECT_TRUE(r.out.empty()) << args;
+        EXPECT_FALSE(fs::exists(out)) << args;
+    }
+    const Result scene = run("--scene " + unknown_key.string());
+    EXPECT_NE(scene.err.find("unknown.ini"), std::string::npos);
+    EXPECT_NE(scene.err.find("bogus"), std::string::npos);
+}
+
+TEST_F(SimulateCli, BlownUpRunExitsOneNamingTheStep) {
+    const Result r = run("--n 100 --t-max 2000 --dt 1.5 --gamma-n 0 --p 1e-2");
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("step "), std::string::npos) << r.err;
+}
+
+TEST_F(SimulateCli, RecordRunFileAndSeedReproducibility) {
+    const fs::path h5 = dir_ / "run.h5";
+    const Result a = run(kQuick + "--seed 4 --header --out " + h5.string() + " --timeseries " +
+                         (dir_ / "a.tsv").string());
+    ASSERT_EQ(a.code, 0) << a.err;
+    EXPECT_EQ(lines(a.out), 3); // comment, header, record
+    EXPECT_NE(
+        a.out.find("mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s"),
+        std::string::npos);
+    ASSERT_TRUE(fs::exists(h5));
+    EXPECT_FALSE(fs::exists(h5.string() + ".tmp"));
+    const auto record = flowarrest::sim::read_run_record(h5.string());
+    EXPECT_EQ(record.n, 100);
+    EXPECT_EQ(record.seed, 4u);
+    EXPECT_EQ(record.steps, 1000);
+    EXPECT_FALSE(record.arrested); // t = 20 is far too early to arrest: censored at t_max
+    EXPECT_EQ(record.t_c, 20.0);
+    const Result b = run(kQuick + "--seed 4 --timeseries " + (dir_ / "b.tsv").string());
+    ASSERT_EQ(b.code, 0);
+    EXPECT_EQ(slurp(dir_ / "a.tsv"), slurp(dir_ / "b.tsv")); // bit-identical time series
+    const Result c = run(kQuick + "--seed 5 --timeseries " + (dir_ / "c.tsv").string());
+    EXPECT_NE(slurp(dir_ / "a.tsv"), slurp(dir_ / "c.tsv"));
+    // The same run on two threads gives the same bits.
+    const Result d = run(kQuick + "--seed 4 --threads 2 --timeseries " + (dir_ / "d.tsv").string());
+    ASSERT_EQ(d.code, 0);
+    EXPECT_EQ(slurp(dir_ / "a.tsv"), slurp(dir_ / "d.tsv"));
+}

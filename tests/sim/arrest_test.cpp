@@ -1,0 +1,58 @@
+#include "sim/arrest.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace flowarrest::sim;
+
+TEST(ArrestDetector, IgnoresTheTrivialRestAtTheStart) {
+    ArrestDetector d;
+    // gamma_dot = 0 at t = 0 (L = 0) must not count as arrest.
+    EXPECT_FALSE(d.update(0.0, 0.0, 0.05));
+    EXPECT_FALSE(d.update(1.0, 1e-10, 0.05));
+    EXPECT_FALSE(d.mobile());
+    EXPECT_FALSE(d.arrested());
+}
+
+TEST(ArrestDetector, FirstCrossingAfterMobilityIsTc) {
+    ArrestDetector d;
+    d.update(1.0, 2e-6, 0.1); // mobile
+    EXPECT_TRUE(d.mobile());
+    EXPECT_FALSE(d.update(2.0, 1e-8, 0.3));
+    EXPECT_TRUE(d.update(3.0, 5e-10, 0.58));
+    EXPECT_EQ(*d.t_c(), 3.0);
+    EXPECT_TRUE(d.update(4.0, 1e-6, 0.58)); // stays arrested: t_c is the first crossing
+    EXPECT_EQ(*d.t_c(), 3.0);
+}
+
+TEST(ArrestDetector, DenseStateAlsoMakesTheSearchStart) {
+    ArrestDetector d;
+    EXPECT_TRUE(d.update(10.0, 1e-12, 0.51)); // phi > 0.5 counts as mobile
+    EXPECT_EQ(*d.t_c(), 10.0);
+}
+
+TEST(ArrestDetector, SustainedArrestNeedsTheWholeHoldBelowThreshold) {
+    ArrestParams p;
+    p.sustain_time = 100.0;
+    ArrestDetector d(p);
+    d.update(0.0, 1e-5, 0.1);
+    d.update(10.0, 1e-10, 0.6); // first crossing
+    d.update(50.0, 1e-8, 0.6);  // back above
+    d.update(60.0, 1e-10, 0.6); // below again from 60
+    d.update(150.0, 1e-10, 0.6);
+    EXPECT_FALSE(d.t_c_sustained().has_value());
+    d.update(160.0, 1e-10, 0.6);
+    ASSERT_TRUE(d.t_c_sustained().has_value());
+    EXPECT_EQ(*d.t_c_sustained(), 60.0);
+    EXPECT_EQ(*d.t_c(), 10.0);
+    // State round trip (checkpoints).
+    ArrestDetector e(p);
+    e.restore(d.state());
+    EXPECT_EQ(*e.t_c(), 10.0);
+    EXPECT_EQ(*e.t_c_sustained(), 60.0);
+}
+
+TEST(ArrestDetector, ValidateNamesParameters) {
+    ArrestParams p;
+    p.gamma_dot_min = 0.0;
+    EXPECT_NE(p.validate().at(0).find("gamma_dot_min"), std::string::npos);
+}
