@@ -12,9 +12,12 @@
 #include <omp.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <set>
 #include <sstream>
 #include <unistd.h>
 
@@ -22,6 +25,11 @@ namespace po = boost::program_options;
 using namespace flowarrest;
 
 namespace {
+
+// Exit code of a run stopped by SIGINT or SIGTERM after writing its checkpoint.
+constexpr int kExitInterrupted = 3;
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int) { g_signal = 1; }
 
 constexpr const char* kRecordColumns =
     "mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s";
@@ -77,7 +85,11 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
         "write the run file (HDF5, H5MD layout; docs/simulate.md)")(
         "timeseries", po::value<std::string>(), "write the time series to this TSV file")(
         "header", "print the TSV header line before the record")(
-        "progress", "progress with ETA on stderr (default: when stderr is a terminal)");
+        "progress", "progress with ETA on stderr (default: when stderr is a terminal)")(
+        "checkpoint-every", po::value<long>()->default_value(100000),
+        "steps between checkpoints written into --out (atomically)")(
+        "resume", po::value<std::string>(),
+        "continue the run saved in this file (its parameters; --t-max may extend it)");
     return d;
 }
 
@@ -183,7 +195,8 @@ int body(int argc, char** argv) {
                "One run of the paper's protocol; prints one TSV record:\n  "
             << kRecordColumns
             << "\nt_c is the arrest time, or the end time of a censored run (arrested = 0).\n"
-               "Exit codes: 0 finished (arrested or censored), 2 bad input, 1 blown-up run.\n\n"
+               "Exit codes: 0 finished (arrested or censored), 2 bad input, 1 blown-up run or\n"
+               "I/O failure, 3 stopped by SIGINT/SIGTERM after writing a checkpoint.\n\n"
             << general << "\n"
             << model;
         return cli::kExitOk;
@@ -231,31 +244,89 @@ int body(int argc, char** argv) {
     if (threads < 1)
         throw ConfigError("--threads must be >= 1 (got " + std::to_string(threads) + ")");
     omp_set_num_threads(threads);
-    throw_if_invalid(config.validate());
 
-    sim::ArrestRun run(config);
+    std::unique_ptr<sim::ArrestRun> owned;
+    std::string out_path = vm.count("out") ? vm["out"].as<std::string>() : "";
+    if (vm.count("resume")) {
+        // The saved run's own parameters; only run-control options may be given with it.
+        for (const auto& option : model.options()) {
+            const std::string name = option->long_name();
+            const std::set<std::string> allowed{
+                "t-max",    "out",     "timeseries",       "header",
+                "progress", "threads", "checkpoint-every", "resume"};
+            if (vm.count(name) && !vm[name].defaulted() && !allowed.count(name))
+                throw ConfigError(
+                    "--" + name +
+                    " cannot be combined with --resume (the run keeps its parameters)");
+        }
+        const std::string path = vm["resume"].as<std::string>();
+        sim::SavedRun saved = sim::read_checkpoint(path);
+        if (!vm["t-max"].defaulted()) {
+            if (!(config.t_max >= saved.config.t_max))
+                throw ConfigError("--t-max with --resume must be >= the run's t_max " +
+                                  cli::format_number(saved.config.t_max));
+            saved.config.t_max = config.t_max;
+        }
+        config = saved.config;
+        owned = std::make_unique<sim::ArrestRun>(config, saved.checkpoint);
+        if (out_path.empty())
+            out_path = path;
+    } else {
+        throw_if_invalid(config.validate());
+        owned = std::make_unique<sim::ArrestRun>(config);
+    }
+    sim::ArrestRun& run = *owned;
     const bool progress = vm.count("progress") || isatty(STDERR_FILENO);
+    const long checkpoint_every = vm["checkpoint-every"].as<long>();
+    if (checkpoint_every < 1)
+        throw ConfigError("--checkpoint-every must be >= 1 (got " +
+                          std::to_string(checkpoint_every) + ")");
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
     auto last = std::chrono::steady_clock::now();
     const auto start = last;
-    auto report = [&]() {
+    long last_checkpoint = run.simulation().step_count();
+    auto pause = [&]() {
+        if (g_signal)
+            return true;
+        const long step = run.simulation().step_count();
+        if (!out_path.empty() && step - last_checkpoint >= checkpoint_every) {
+            sim::write_run_file(out_path, run, parameter_list(config), kVersion);
+            last_checkpoint = step;
+        }
+        if (!progress)
+            return false;
         const auto now = std::chrono::steady_clock::now();
         if (now - last < std::chrono::seconds(2))
             return false;
         last = now;
         const double t = run.simulation().time();
         const double elapsed = std::chrono::duration<double>(now - start).count();
-        const auto& s = run.samples().back();
+        const auto& smp = run.samples().back();
         std::fprintf(stderr,
                      "simulate: t %.4g / %.4g (%.1f%%), gamma_dot %.3g, phi %.4f, ETA %.0f s\n", t,
-                     config.t_max, 100.0 * t / config.t_max, s.gamma_dot, s.phi,
+                     config.t_max, 100.0 * t / config.t_max, smp.gamma_dot, smp.phi,
                      elapsed * (config.t_max - t) / std::max(t, 1e-300));
         return false;
     };
-    run.advance(progress ? std::function<bool()>(report) : nullptr, 1000);
+    run.advance(pause, 1000);
+    if (!run.finished()) {
+        // Interrupted by SIGINT or SIGTERM: save and stop cleanly.
+        if (out_path.empty())
+            throw IoError("interrupted by a signal at step " +
+                          std::to_string(run.simulation().step_count()) +
+                          "; no --out file to checkpoint into");
+        sim::write_run_file(out_path, run, parameter_list(config), kVersion);
+        std::fprintf(
+            stderr,
+            "simulate: interrupted at step %ld; checkpoint written to %s (resume with --resume)\n",
+            run.simulation().step_count(), out_path.c_str());
+        return kExitInterrupted;
+    }
     const sim::RunResult r = run.result();
 
-    if (vm.count("out"))
-        sim::write_run_file(vm["out"].as<std::string>(), run, parameter_list(config), kVersion);
+    if (!out_path.empty())
+        sim::write_run_file(out_path, run, parameter_list(config), kVersion);
     if (vm.count("timeseries"))
         cli::write_output(vm["timeseries"].as<std::string>(), timeseries_text(run));
     std::ostringstream out;

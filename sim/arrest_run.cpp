@@ -80,6 +80,49 @@ ArrestRun::ArrestRun(const RunConfig& config) : config_(config), detector_(confi
     record_sample();
 }
 
+ArrestRun::ArrestRun(const RunConfig& config, const RunCheckpoint& cp)
+    : config_(config), detector_(config.arrest) {
+    throw_if_invalid(config_.validate());
+    CellDynamicsParams cdp;
+    cdp.applied_stress = CellDynamicsParams::paper_stress(config_.p_a, config_.tau_a);
+    cdp.mass_w = cell_mass(config_);
+    cdp.damping = config_.cell_damping;
+    cdp.reference = config_.reference;
+    cdp.reset_interval = config_.reference_reset_interval;
+    auto driver = std::make_unique<ParrinelloRahman>(cdp, cp.reference_cell);
+    driver->restore(cp.reference_cell, cp.half_kicks);
+    driver_ = driver.get();
+    solid_volume_ = solid_volume(cp.simulation.particles);
+    sim_ = std::make_unique<Simulation>(cp.simulation, config_.sim, std::move(driver));
+    detector_.restore(cp.detector);
+    samples_ = cp.samples;
+    mu_history_.assign(cp.mu_history.begin(), cp.mu_history.end());
+    sample_index_ = cp.sample_index;
+    finished_ = cp.finished;
+    wall_seconds_ = cp.wall_seconds;
+    mu_at_arrest_ = cp.mu_at_arrest;
+    mu_window_used_ = cp.mu_window_used;
+    // A censored run given a later t_max continues.
+    if (finished_ && !detector_.arrested() && sim_->time() < config_.t_max - 0.5 * config_.sim.dt)
+        finished_ = false;
+}
+
+RunCheckpoint ArrestRun::checkpoint() const {
+    RunCheckpoint cp;
+    cp.simulation = sim_->state();
+    cp.reference_cell = driver_->reference_cell();
+    cp.half_kicks = driver_->half_kicks();
+    cp.detector = detector_.state();
+    cp.samples = samples_;
+    cp.mu_history.assign(mu_history_.begin(), mu_history_.end());
+    cp.sample_index = sample_index_;
+    cp.finished = finished_;
+    cp.wall_seconds = wall_seconds_;
+    cp.mu_at_arrest = mu_at_arrest_;
+    cp.mu_window_used = mu_window_used_;
+    return cp;
+}
+
 RunSample ArrestRun::sample_now() const {
     const Simulation& s = *sim_;
     RunSample r;

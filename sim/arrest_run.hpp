@@ -59,9 +59,25 @@ struct RunResult {
     double wall_seconds = 0;
 };
 
+// Everything an ArrestRun needs to continue bit for bit.
+struct RunCheckpoint {
+    SimulationState simulation;
+    Mat3 reference_cell = Mat3::Identity();
+    long half_kicks = 0;
+    ArrestDetector::State detector;
+    std::vector<RunSample> samples;
+    std::vector<std::pair<double, double>> mu_history;
+    long sample_index = 0;
+    bool finished = false;
+    double wall_seconds = 0, mu_at_arrest = 0, mu_window_used = 0;
+};
+
 class ArrestRun {
   public:
     explicit ArrestRun(const RunConfig& config);
+    // Continues a checkpointed run (config.t_max may be larger, to extend a censored run).
+    ArrestRun(const RunConfig& config, const RunCheckpoint& checkpoint);
+    RunCheckpoint checkpoint() const;
 
     // Advances until the run is finished or pause() returns true (asked every
     // pause_check_steps steps, e.g. for checkpoints or signals). Returns finished().

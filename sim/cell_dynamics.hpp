@@ -56,6 +56,12 @@ class ParrinelloRahman final : public CellDriver {
     const Mat3& reference_cell() const { return h0_; }
     const CellDynamicsParams& params() const { return params_; }
     double applied_pressure() const { return p_a_; }
+    long half_kicks() const { return half_kicks_; }
+    // Continues from a checkpoint: the reference cell in use and the half kicks done.
+    void restore(const Mat3& reference_cell, long half_kicks) {
+        set_reference(reference_cell);
+        half_kicks_ = half_kicks;
+    }
 
   private:
     void set_reference(const Mat3& h0);

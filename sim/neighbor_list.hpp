@@ -44,6 +44,14 @@ struct ImageShifts {
 std::vector<std::int32_t> spatial_order(const std::vector<Vec3>& s_wrapped, const Cell& cell,
                                         double bin_size);
 
+// Everything a list needs to continue exactly where it was (checkpoints).
+struct NeighborState {
+    PairList pairs;
+    std::vector<Vec3> s_at_build;
+    Mat3 h_at_build = Mat3::Identity(), h_inv_at_build = Mat3::Identity();
+    double r_list = 0;
+};
+
 class NeighborList {
   public:
     // skin: extra listing distance beyond contact, in d; > 0.
@@ -59,6 +67,16 @@ class NeighborList {
     bool needs_rebuild(const std::vector<Vec3>& s, const Cell& cell) const;
 
     const PairList& pairs() const { return pairs_; }
+    NeighborState state() const {
+        return {pairs_, s_at_build_, h_at_build_, h_inv_at_build_, r_list_};
+    }
+    void restore(const NeighborState& st) {
+        pairs_ = st.pairs;
+        s_at_build_ = st.s_at_build;
+        h_at_build_ = st.h_at_build;
+        h_inv_at_build_ = st.h_inv_at_build;
+        r_list_ = st.r_list;
+    }
     double skin() const { return skin_; }
     double listing_range() const { return r_list_; }
 

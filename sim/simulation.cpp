@@ -56,6 +56,27 @@ Simulation::Simulation(Particles particles, const Cell& cell, const SimulationPa
     rebuild();
 }
 
+Simulation::Simulation(const SimulationState& st, const SimulationParams& params,
+                       std::unique_ptr<CellDriver> driver)
+    : particles_(st.particles), ids_(st.ids), last_sort_step_(st.last_sort_step), cell_(st.h, st.L),
+      params_(params), driver_(std::move(driver)), neighbors_(params.skin), springs_(st.springs),
+      sums_(st.sums), step_(st.step), rebuilds_(st.rebuilds), reductions_(st.reductions) {
+    throw_if_invalid(params_.validate());
+    if (!driver_)
+        throw ConfigError("a cell driver is required");
+    if (particles_.size() == 0 || ids_.size() != particles_.size())
+        throw ConfigError("saved state: particle arrays and ids differ in length");
+    neighbors_.restore(st.neighbors);
+    if (params_.contact.frictional() && springs_.size() != neighbors_.pairs().size())
+        throw ConfigError("saved state: springs and pairs differ in number");
+}
+
+SimulationState Simulation::state() const {
+    return {particles_,         ids_,     last_sort_step_, cell_.h(), cell_.velocity_gradient(),
+            neighbors_.state(), springs_, sums_,           step_,     rebuilds_,
+            reductions_};
+}
+
 void Simulation::set_driver(std::unique_ptr<CellDriver> driver) {
     if (!driver)
         throw ConfigError("a cell driver is required");

@@ -34,12 +34,29 @@ struct StepTimings {
     double integration = 0; // kicks, drift and cell driver
 };
 
+// The complete state of a simulation, enough to continue bit for bit (checkpoints).
+struct SimulationState {
+    Particles particles;
+    std::vector<std::int32_t> ids;
+    long last_sort_step = -1;
+    Mat3 h = Mat3::Identity(), L = Mat3::Zero();
+    NeighborState neighbors;
+    std::vector<TangentialSpring> springs;
+    ForceSums sums;
+    long step = 0, rebuilds = 0, reductions = 0;
+};
+
 class Simulation {
   public:
     // particles: with scaled positions s set (other positions are derived). Throws ConfigError
     // for invalid parameters or a cell narrower than twice the listing range.
     Simulation(Particles particles, const Cell& cell, const SimulationParams& params,
                std::unique_ptr<CellDriver> driver);
+
+    // Continues from a saved state, exactly (no rebuild, no force evaluation).
+    Simulation(const SimulationState& state, const SimulationParams& params,
+               std::unique_ptr<CellDriver> driver);
+    SimulationState state() const;
 
     // One velocity-Verlet step. Throws NumericalError (with step and particle) on blow-up.
     void step();

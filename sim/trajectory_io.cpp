@@ -63,6 +63,264 @@ void matrix_into(const Mat3& m, double* out) {
             out[3 * a + b] = m(a, b); // row-major [row][column]
 }
 
+// Raw arrays for the checkpoint: doubles, 32-bit integers, bytes.
+template <class T> const H5::PredType& h5_type();
+template <> const H5::PredType& h5_type<double>() { return H5::PredType::NATIVE_DOUBLE; }
+template <> const H5::PredType& h5_type<std::int32_t>() { return H5::PredType::NATIVE_INT32; }
+template <> const H5::PredType& h5_type<std::uint8_t>() { return H5::PredType::NATIVE_UINT8; }
+
+template <class T>
+void put(H5::Group& g, const std::string& name, const T* data, std::size_t rows, std::size_t cols) {
+    const hsize_t dims[2] = {rows, cols};
+    H5::DataSpace space(2, dims);
+    H5::DataSet ds = g.createDataSet(name, h5_type<T>(), space);
+    if (rows * cols > 0)
+        ds.write(data, h5_type<T>());
+}
+template <class T>
+std::vector<T> get(const H5::Group& g, const std::string& name, std::size_t cols,
+                   const std::string& path) {
+    if (!g.nameExists(name))
+        throw IoError(path + ": checkpoint has no " + name);
+    H5::DataSet ds = g.openDataSet(name);
+    hsize_t dims[2] = {0, 0};
+    if (ds.getSpace().getSimpleExtentNdims() != 2)
+        throw IoError(path + ": checkpoint " + name + " is not 2-d");
+    ds.getSpace().getSimpleExtentDims(dims);
+    if (dims[1] != cols)
+        throw IoError(path + ": checkpoint " + name + " has the wrong shape");
+    std::vector<T> out(dims[0] * dims[1]);
+    if (!out.empty())
+        ds.read(out.data(), h5_type<T>());
+    return out;
+}
+void put_vec3(H5::Group& g, const std::string& name, const std::vector<Vec3>& v) {
+    std::vector<double> flat;
+    flat.reserve(3 * v.size());
+    for (const auto& x : v)
+        flat.insert(flat.end(), {x[0], x[1], x[2]});
+    put(g, name, flat.data(), v.size(), 3);
+}
+std::vector<Vec3> get_vec3(const H5::Group& g, const std::string& name, const std::string& path) {
+    const auto flat = get<double>(g, name, 3, path);
+    std::vector<Vec3> v(flat.size() / 3);
+    for (std::size_t i = 0; i < v.size(); ++i)
+        v[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+    return v;
+}
+void put_mat(H5::Group& g, const std::string& name, const Mat3& m) {
+    double flat[9];
+    matrix_into(m, flat);
+    put(g, name, flat, 3, 3);
+}
+Mat3 get_mat(const H5::Group& g, const std::string& name, const std::string& path) {
+    const auto flat = get<double>(g, name, 3, path);
+    if (flat.size() != 9)
+        throw IoError(path + ": checkpoint " + name + " is not 3x3");
+    Mat3 m;
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+            m(a, b) = flat[static_cast<std::size_t>(3 * a + b)];
+    return m;
+}
+void put_d(H5::Group& g, const std::string& name, double v) { attr_double(g, name, v); }
+void put_l(H5::Group& g, const std::string& name, long v) { attr_long(g, name, v); }
+double get_d(const H5::Group& g, const std::string& name, const std::string& path) {
+    if (!g.attrExists(name))
+        throw IoError(path + ": checkpoint has no attribute " + name);
+    double v;
+    g.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
+    return v;
+}
+long get_l(const H5::Group& g, const std::string& name, const std::string& path) {
+    if (!g.attrExists(name))
+        throw IoError(path + ": checkpoint has no attribute " + name);
+    long long v;
+    g.openAttribute(name).read(H5::PredType::NATIVE_LLONG, &v);
+    return static_cast<long>(v);
+}
+
+constexpr std::size_t kSampleWidth = 12 + 27;
+void sample_into(const RunSample& s, double* out) {
+    const double v[12] = {
+        s.t,  s.gamma_dot, s.volumetric_rate,  s.gamma_dot_full,   s.phi,          s.p, s.tau,
+        s.mu, s.Z,         s.sliding_fraction, s.ke_translational, s.ke_rotational};
+    for (int k = 0; k < 12; ++k)
+        out[k] = v[k];
+    matrix_into(s.h, out + 12);
+    matrix_into(s.cauchy, out + 21);
+    matrix_into(s.pk2, out + 30);
+}
+RunSample sample_from(const double* in) {
+    RunSample s;
+    double* fields[12] = {&s.t,
+                          &s.gamma_dot,
+                          &s.volumetric_rate,
+                          &s.gamma_dot_full,
+                          &s.phi,
+                          &s.p,
+                          &s.tau,
+                          &s.mu,
+                          &s.Z,
+                          &s.sliding_fraction,
+                          &s.ke_translational,
+                          &s.ke_rotational};
+    for (int k = 0; k < 12; ++k)
+        *fields[k] = in[k];
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+            s.h(a, b) = in[12 + 3 * a + b];
+            s.cauchy(a, b) = in[21 + 3 * a + b];
+            s.pk2(a, b) = in[30 + 3 * a + b];
+        }
+    return s;
+}
+
+void write_config(H5::Group& g, const RunConfig& c) {
+    put_l(g, "n", c.n);
+    put_d(g, "width", c.width);
+    put_d(g, "phi0", c.phi0);
+    put_l(g, "seed", static_cast<long>(c.seed));
+    const auto& ct = c.sim.contact;
+    put_d(g, "k_n", ct.k_n);
+    put_d(g, "k_t", ct.k_t);
+    put_d(g, "gamma_n", ct.gamma_n);
+    put_d(g, "gamma_t", ct.gamma_t);
+    put_d(g, "mu_s", ct.mu_s);
+    put_l(g, "torque_arm", ct.torque_arm == TorqueArm::radius ? 0 : 1);
+    put_d(g, "dt", c.sim.dt);
+    put_d(g, "skin", c.sim.skin);
+    put_d(g, "drag", c.sim.drag);
+    put_d(g, "max_overlap_ratio", c.sim.max_overlap_ratio);
+    put_l(g, "finite_check_interval", c.sim.finite_check_interval);
+    put_l(g, "sort_interval", c.sim.sort_interval);
+    put_d(g, "p_a", c.p_a);
+    put_d(g, "tau_a", c.tau_a);
+    put_d(g, "cell_mass_factor", c.cell_mass_factor);
+    put_d(g, "cell_damping", c.cell_damping);
+    put_l(g, "reference", static_cast<long>(c.reference));
+    put_l(g, "reference_reset_interval", c.reference_reset_interval);
+    put_d(g, "t_max", c.t_max);
+    put_d(g, "hold_time", c.hold_time);
+    put_d(g, "gamma_dot_min", c.arrest.gamma_dot_min);
+    put_d(g, "mobile_gamma_dot", c.arrest.mobile_gamma_dot);
+    put_d(g, "mobile_phi", c.arrest.mobile_phi);
+    put_d(g, "sustain_time", c.arrest.sustain_time);
+    put_l(g, "sampling", c.sampling == Sampling::linear ? 1 : 0);
+    put_d(g, "samples_per_decade", c.samples_per_decade);
+    put_d(g, "sample_interval", c.sample_interval);
+    put_d(g, "mu_window", c.mu_window);
+    put_l(g, "mu_every", c.mu_every);
+}
+
+RunConfig read_config(const H5::Group& g, const std::string& path) {
+    RunConfig c;
+    c.n = get_l(g, "n", path);
+    c.width = get_d(g, "width", path);
+    c.phi0 = get_d(g, "phi0", path);
+    c.seed = static_cast<std::uint64_t>(get_l(g, "seed", path));
+    auto& ct = c.sim.contact;
+    ct.k_n = get_d(g, "k_n", path);
+    ct.k_t = get_d(g, "k_t", path);
+    ct.gamma_n = get_d(g, "gamma_n", path);
+    ct.gamma_t = get_d(g, "gamma_t", path);
+    ct.mu_s = get_d(g, "mu_s", path);
+    ct.torque_arm =
+        get_l(g, "torque_arm", path) == 0 ? TorqueArm::radius : TorqueArm::contact_point;
+    c.sim.dt = get_d(g, "dt", path);
+    c.sim.skin = get_d(g, "skin", path);
+    c.sim.drag = get_d(g, "drag", path);
+    c.sim.max_overlap_ratio = get_d(g, "max_overlap_ratio", path);
+    c.sim.finite_check_interval = get_l(g, "finite_check_interval", path);
+    c.sim.sort_interval = get_l(g, "sort_interval", path);
+    c.p_a = get_d(g, "p_a", path);
+    c.tau_a = get_d(g, "tau_a", path);
+    c.cell_mass_factor = get_d(g, "cell_mass_factor", path);
+    c.cell_damping = get_d(g, "cell_damping", path);
+    const long ref = get_l(g, "reference", path);
+    if (ref < 0 || ref > 3)
+        throw IoError(path + ": checkpoint reference policy is invalid");
+    c.reference = static_cast<ReferencePolicy>(ref);
+    c.reference_reset_interval = get_l(g, "reference_reset_interval", path);
+    c.t_max = get_d(g, "t_max", path);
+    c.hold_time = get_d(g, "hold_time", path);
+    c.arrest.gamma_dot_min = get_d(g, "gamma_dot_min", path);
+    c.arrest.mobile_gamma_dot = get_d(g, "mobile_gamma_dot", path);
+    c.arrest.mobile_phi = get_d(g, "mobile_phi", path);
+    c.arrest.sustain_time = get_d(g, "sustain_time", path);
+    c.sampling = get_l(g, "sampling", path) == 1 ? Sampling::linear : Sampling::logarithmic;
+    c.samples_per_decade = get_d(g, "samples_per_decade", path);
+    c.sample_interval = get_d(g, "sample_interval", path);
+    c.mu_window = get_d(g, "mu_window", path);
+    c.mu_every = get_l(g, "mu_every", path);
+    return c;
+}
+
+void write_checkpoint(H5::H5File& file, const ArrestRun& run) {
+    const RunCheckpoint cp = run.checkpoint();
+    H5::Group g = file.createGroup("/checkpoint");
+    H5::Group cfg = g.createGroup("config");
+    write_config(cfg, run.config());
+    const SimulationState& st = cp.simulation;
+    const Particles& p = st.particles;
+    const std::size_t n = p.size();
+    for (const auto& [name, v] : {std::pair{"s", &p.s}, std::pair{"x", &p.x}, std::pair{"u", &p.u},
+                                  std::pair{"omega", &p.omega}, std::pair{"force", &p.force},
+                                  std::pair{"torque", &p.torque}})
+        put_vec3(g, name, *v);
+    for (const auto& [name, v] :
+         {std::pair{"radius", &p.radius}, std::pair{"mass", &p.mass},
+          std::pair{"inv_mass", &p.inv_mass}, std::pair{"inv_inertia", &p.inv_inertia}})
+        put(g, name, v->data(), n, 1);
+    put(g, "ids", st.ids.data(), n, 1);
+    put_mat(g, "h", st.h);
+    put_mat(g, "L", st.L);
+    const auto& nb = st.neighbors;
+    put(g, "row_start", nb.pairs.row_start.data(), nb.pairs.row_start.size(), 1);
+    put(g, "pair_j", nb.pairs.j.data(), nb.pairs.j.size(), 1);
+    put(g, "pair_image", nb.pairs.image.data(), nb.pairs.image.size(), 1);
+    put(g, "col_start", nb.pairs.col_start.data(), nb.pairs.col_start.size(), 1);
+    put(g, "col_pair", nb.pairs.col_pair.data(), nb.pairs.col_pair.size(), 1);
+    put_vec3(g, "s_at_build", nb.s_at_build);
+    put_mat(g, "h_at_build", nb.h_at_build);
+    put_mat(g, "h_inv_at_build", nb.h_inv_at_build);
+    put_d(g, "r_list", nb.r_list);
+    std::vector<Vec3> springs;
+    for (const auto& sp : st.springs)
+        springs.push_back(sp.xi);
+    put_vec3(g, "springs", springs);
+    put_mat(g, "virial", st.sums.virial);
+    put_d(g, "potential_energy", st.sums.potential_energy);
+    put_l(g, "contacts", st.sums.contacts);
+    put_l(g, "sliding", st.sums.sliding);
+    put_d(g, "max_overlap_ratio", st.sums.max_overlap_ratio);
+    put_l(g, "max_overlap_i", st.sums.max_overlap_i);
+    put_l(g, "max_overlap_j", st.sums.max_overlap_j);
+    put_l(g, "step", st.step);
+    put_l(g, "rebuilds", st.rebuilds);
+    put_l(g, "reductions", st.reductions);
+    put_l(g, "last_sort_step", st.last_sort_step);
+    put_mat(g, "reference_cell", cp.reference_cell);
+    put_l(g, "half_kicks", cp.half_kicks);
+    put_l(g, "detector_mobile", cp.detector.mobile ? 1 : 0);
+    put_d(g, "detector_t_c", cp.detector.t_c);
+    put_d(g, "detector_t_sustained", cp.detector.t_sustained);
+    put_d(g, "detector_below_since", cp.detector.below_since);
+    std::vector<double> samples(cp.samples.size() * kSampleWidth);
+    for (std::size_t k = 0; k < cp.samples.size(); ++k)
+        sample_into(cp.samples[k], samples.data() + k * kSampleWidth);
+    put(g, "samples", samples.data(), cp.samples.size(), kSampleWidth);
+    std::vector<double> history;
+    for (const auto& [t, mu] : cp.mu_history)
+        history.insert(history.end(), {t, mu});
+    put(g, "mu_history", history.data(), cp.mu_history.size(), 2);
+    put_l(g, "sample_index", cp.sample_index);
+    put_l(g, "finished", cp.finished ? 1 : 0);
+    put_d(g, "wall_seconds", cp.wall_seconds);
+    put_d(g, "mu_at_arrest", cp.mu_at_arrest);
+    put_d(g, "mu_window_used", cp.mu_window_used);
+}
+
 } // namespace
 
 void write_run_file(const std::string& path, const ArrestRun& run, const ParameterList& parameters,
@@ -150,6 +408,7 @@ void write_run_file(const std::string& path, const ArrestRun& run, const Paramet
             attr_long(res, "N", run.config().n);
             attr_long(res, "seed", static_cast<long>(run.config().seed));
         }
+        write_checkpoint(file, run);
         file.close();
     } catch (const H5::Exception& e) {
         std::filesystem::remove(tmp);
@@ -209,6 +468,91 @@ RunRecord read_run_record(const std::string& path) {
         throw IoError(path + ": cannot read as a simulate run file: " + e.getDetailMsg());
     }
     return r;
+}
+
+} // namespace flowarrest::sim
+
+namespace flowarrest::sim {
+
+SavedRun read_checkpoint(const std::string& path) {
+    H5::Exception::dontPrint();
+    SavedRun saved;
+    try {
+        H5::H5File file(path, H5F_ACC_RDONLY);
+        if (!file.nameExists("/checkpoint"))
+            throw IoError(path + ": no /checkpoint group (not a simulate run file)");
+        H5::Group g = file.openGroup("/checkpoint");
+        saved.config = read_config(g.openGroup("config"), path);
+        RunCheckpoint& cp = saved.checkpoint;
+        SimulationState& st = cp.simulation;
+        Particles& p = st.particles;
+        p.s = get_vec3(g, "s", path);
+        p.x = get_vec3(g, "x", path);
+        p.u = get_vec3(g, "u", path);
+        p.omega = get_vec3(g, "omega", path);
+        p.force = get_vec3(g, "force", path);
+        p.torque = get_vec3(g, "torque", path);
+        p.radius = get<double>(g, "radius", 1, path);
+        p.mass = get<double>(g, "mass", 1, path);
+        p.inv_mass = get<double>(g, "inv_mass", 1, path);
+        p.inv_inertia = get<double>(g, "inv_inertia", 1, path);
+        st.ids = get<std::int32_t>(g, "ids", 1, path);
+        const std::size_t n = p.radius.size();
+        for (std::size_t size :
+             {p.s.size(), p.x.size(), p.u.size(), p.omega.size(), p.force.size(), p.torque.size(),
+              p.mass.size(), p.inv_mass.size(), p.inv_inertia.size(), st.ids.size()})
+            if (size != n)
+                throw IoError(path + ": checkpoint particle arrays differ in length");
+        st.h = get_mat(g, "h", path);
+        st.L = get_mat(g, "L", path);
+        auto& nb = st.neighbors;
+        nb.pairs.row_start = get<std::int32_t>(g, "row_start", 1, path);
+        nb.pairs.j = get<std::int32_t>(g, "pair_j", 1, path);
+        nb.pairs.image = get<std::uint8_t>(g, "pair_image", 1, path);
+        nb.pairs.col_start = get<std::int32_t>(g, "col_start", 1, path);
+        nb.pairs.col_pair = get<std::int32_t>(g, "col_pair", 1, path);
+        if (nb.pairs.row_start.size() != n + 1 || nb.pairs.col_start.size() != n + 1 ||
+            nb.pairs.image.size() != nb.pairs.j.size() ||
+            nb.pairs.col_pair.size() != nb.pairs.j.size())
+            throw IoError(path + ": checkpoint pair list is inconsistent");
+        nb.s_at_build = get_vec3(g, "s_at_build", path);
+        nb.h_at_build = get_mat(g, "h_at_build", path);
+        nb.h_inv_at_build = get_mat(g, "h_inv_at_build", path);
+        nb.r_list = get_d(g, "r_list", path);
+        for (const auto& xi : get_vec3(g, "springs", path))
+            st.springs.push_back({xi});
+        st.sums.virial = get_mat(g, "virial", path);
+        st.sums.potential_energy = get_d(g, "potential_energy", path);
+        st.sums.contacts = get_l(g, "contacts", path);
+        st.sums.sliding = get_l(g, "sliding", path);
+        st.sums.max_overlap_ratio = get_d(g, "max_overlap_ratio", path);
+        st.sums.max_overlap_i = static_cast<int>(get_l(g, "max_overlap_i", path));
+        st.sums.max_overlap_j = static_cast<int>(get_l(g, "max_overlap_j", path));
+        st.step = get_l(g, "step", path);
+        st.rebuilds = get_l(g, "rebuilds", path);
+        st.reductions = get_l(g, "reductions", path);
+        st.last_sort_step = get_l(g, "last_sort_step", path);
+        cp.reference_cell = get_mat(g, "reference_cell", path);
+        cp.half_kicks = get_l(g, "half_kicks", path);
+        cp.detector.mobile = get_l(g, "detector_mobile", path) != 0;
+        cp.detector.t_c = get_d(g, "detector_t_c", path);
+        cp.detector.t_sustained = get_d(g, "detector_t_sustained", path);
+        cp.detector.below_since = get_d(g, "detector_below_since", path);
+        const auto samples = get<double>(g, "samples", kSampleWidth, path);
+        for (std::size_t k = 0; k < samples.size() / kSampleWidth; ++k)
+            cp.samples.push_back(sample_from(samples.data() + k * kSampleWidth));
+        const auto history = get<double>(g, "mu_history", 2, path);
+        for (std::size_t k = 0; k + 1 < history.size(); k += 2)
+            cp.mu_history.emplace_back(history[k], history[k + 1]);
+        cp.sample_index = get_l(g, "sample_index", path);
+        cp.finished = get_l(g, "finished", path) != 0;
+        cp.wall_seconds = get_d(g, "wall_seconds", path);
+        cp.mu_at_arrest = get_d(g, "mu_at_arrest", path);
+        cp.mu_window_used = get_d(g, "mu_window_used", path);
+    } catch (const H5::Exception& e) {
+        throw IoError(path + ": cannot read the checkpoint: " + e.getDetailMsg());
+    }
+    return saved;
 }
 
 } // namespace flowarrest::sim

@@ -9,6 +9,7 @@
 //                             sliding_fraction, ke_translational, ke_rotational,
 //                             cauchy_stress, pk2_stress
 //   /parameters               one attribute per parameter, the seed, the program version
+//   /checkpoint               the full state and the configuration (see SavedRun)
 //   /result                   attrs arrested, t_c, t_c_sustained, t_end, t_max, steps, mu, phi,
 //                             Z, mu_window, wall_seconds, and the record fields mu_s, tau_a,
 //                             p_a, N, seed
@@ -38,6 +39,15 @@ struct RunRecord {
 };
 // Throws IoError naming the file and what is missing.
 RunRecord read_run_record(const std::string& path);
+
+// The run's complete state (/checkpoint) and configuration, written with every run file, so
+// that a run continues bit for bit (simulate --resume) or is extended to a later t_max.
+struct SavedRun {
+    RunConfig config;
+    RunCheckpoint checkpoint;
+};
+// Throws IoError naming the file and the missing or malformed item.
+SavedRun read_checkpoint(const std::string& path);
 
 // True when the file starts with the HDF5 signature.
 bool is_hdf5_file(const std::string& path);

@@ -21,7 +21,7 @@ foreach(t contact_model cell neighbor_list particles simulation cell_dynamics ar
     flowarrest_test(${t}_test sim/${t}_test.cpp)
     target_link_libraries(${t}_test PRIVATE flowarrest_test_support)
 endforeach()
-foreach(t collision conservation skewed_cell determinism stress_control)
+foreach(t collision conservation skewed_cell determinism stress_control checkpoint)
     flowarrest_test(${t}_test physics/${t}_test.cpp)
     target_link_libraries(${t}_test PRIVATE flowarrest_test_support)
 endforeach()

@@ -126,3 +126,37 @@ TEST_F(SimulateCli, RecordRunFileAndSeedReproducibility) {
     ASSERT_EQ(d.code, 0);
     EXPECT_EQ(slurp(dir_ / "a.tsv"), slurp(dir_ / "d.tsv"));
 }
+
+TEST_F(SimulateCli, SigtermWritesACheckpointAndResumeFinishesTheSameRun) {
+    const std::string args =
+        "--n 300 --mu-s 0.5 --tau 2e-5 --t-max 1500 --seed 21 --checkpoint-every 500 ";
+    const fs::path h5 = dir_ / "run.h5";
+    // Interrupted after about a second, then resumed.
+    const std::string cmd = "sh -c '" + std::string(SIMULATE_BIN) + " " + args + "--out " +
+                            h5.string() + " > /dev/null 2> " + (dir_ / "term.err").string() +
+                            " & pid=$!; sleep 1; kill -TERM $pid; wait $pid; echo $? > " +
+                            (dir_ / "code").string() + "'";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const int code = std::stoi(slurp(dir_ / "code"));
+    if (code == 0)
+        GTEST_SKIP() << "the run finished before the signal (machine too fast)";
+    EXPECT_EQ(code, 3) << slurp(dir_ / "term.err");
+    EXPECT_NE(slurp(dir_ / "term.err").find("checkpoint written"), std::string::npos);
+    ASSERT_TRUE(fs::exists(h5));
+    const Result resumed =
+        run("--resume " + h5.string() + " --timeseries " + (dir_ / "resumed.tsv").string());
+    ASSERT_EQ(resumed.code, 0) << resumed.err;
+    const Result whole = run(args + "--timeseries " + (dir_ / "whole.tsv").string());
+    ASSERT_EQ(whole.code, 0);
+    EXPECT_EQ(slurp(dir_ / "resumed.tsv"), slurp(dir_ / "whole.tsv"));
+    // The record matches except the wall time (last field).
+    EXPECT_EQ(resumed.out.substr(0, resumed.out.rfind('\t')),
+              whole.out.substr(0, whole.out.rfind('\t')));
+    // Parameters cannot change on resume.
+    const Result changed = run("--resume " + h5.string() + " --mu-s 0.2");
+    EXPECT_EQ(changed.code, 2);
+    EXPECT_NE(changed.err.find("--mu-s cannot be combined with --resume"), std::string::npos);
+    const Result corrupt = run("--resume " + file("bad.h5", "junk").string());
+    EXPECT_EQ(corrupt.code, 1);
+    EXPECT_EQ(lines(corrupt.err), 1);
+}
