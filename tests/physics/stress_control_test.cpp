@@ -42,3 +42,42 @@ TEST(StressControl, DiluteFrictionalSystemCompressesToTheAppliedPressureAndArres
     EXPECT_NEAR(r.t_end, r.t_c, c.sim.dt);
     EXPECT_LT(std::abs(r.mu), 0.05); // isotropic load: no shear stress to speak of
 }
+
+TEST(StressControl, LowShearArrestsHighShearFlowsAndDensityIgnoresIt) {
+    // The PRL's Fig. 2(a,b) at reduced size (docs/simulate.md shows the figure at N = 500):
+    // one starting state, mu_s = 1, tau_a well below and well above the critical stress.
+    // mu = tau/p ~ 2.3 tau_a/p_a here (reference cell = the dilute cube), so tau_a = 0.5e-5
+    // gives mu ~ 0.11 and 3e-5 gives mu ~ 0.4, either side of mu_c = 0.35 (PRL).
+    auto run_to = [](double tau_a) {
+        RunConfig c;
+        c.n = 300;
+        c.sim.contact.mu_s = 1.0;
+        c.tau_a = tau_a;
+        c.t_max = 6000.0;
+        c.cell_damping = 0.01;
+        c.seed = 5;
+        ArrestRun run(c);
+        run.advance();
+        return run.samples();
+    };
+    const auto low = run_to(0.5e-5);
+    const auto high = run_to(3e-5);
+    const auto& low_end = low.back();
+    const auto& high_end = high.back();
+    std::printf("t %.0f: low tau gamma_dot %.2e phi %.4f mu %.3f; high tau gamma_dot %.2e phi %.4f "
+                "mu %.3f\n",
+                low_end.t, low_end.gamma_dot, low_end.phi, low_end.mu, high_end.gamma_dot,
+                high_end.phi, high_end.mu);
+    // Flow: a steady nonzero strain rate over the last decade (every sample above 1e-6).
+    for (const auto& s : high) {
+        if (s.t > 600.0) {
+            EXPECT_GT(s.gamma_dot, 1e-6) << "t " << s.t;
+        }
+    }
+    // Arrest or creep: orders of magnitude below the flowing rate (measured ~1e-8 vs ~6e-5).
+    EXPECT_LT(low_end.gamma_dot, 1e-3 * high_end.gamma_dot);
+    // Density hardly depends on the shear stress (PRL Fig. 2b): within 0.02.
+    EXPECT_NEAR(low_end.phi, high_end.phi, 0.02);
+    EXPECT_LT(low_end.mu, 0.3);
+    EXPECT_GT(high_end.mu, 0.3);
+}
