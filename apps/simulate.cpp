@@ -7,6 +7,7 @@
 #include "sim/arrest_run.hpp"
 #include "sim/trajectory_io.hpp"
 #include "sim/version.hpp"
+#include "sim/xyz_dump.hpp"
 
 #include <boost/program_options.hpp>
 #include <omp.h>
@@ -84,6 +85,8 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
         "out", po::value<std::string>(),
         "write the run file (HDF5, H5MD layout; docs/simulate.md)")(
         "timeseries", po::value<std::string>(), "write the time series to this TSV file")(
+        "dump", po::value<std::string>(),
+        "trajectory in extended XYZ (OVITO), a frame per time-series sample")(
         "header", "print the TSV header line before the record")(
         "progress", "progress with ETA on stderr (default: when stderr is a terminal)")(
         "checkpoint-every", po::value<long>()->default_value(100000),
@@ -252,7 +255,7 @@ int body(int argc, char** argv) {
         for (const auto& option : model.options()) {
             const std::string name = option->long_name();
             const std::set<std::string> allowed{
-                "t-max",    "out",     "timeseries",       "header",
+                "t-max",    "out",     "timeseries",       "dump",  "header",
                 "progress", "threads", "checkpoint-every", "resume"};
             if (vm.count(name) && !vm[name].defaulted() && !allowed.count(name))
                 throw ConfigError(
@@ -276,6 +279,13 @@ int body(int argc, char** argv) {
         owned = std::make_unique<sim::ArrestRun>(config);
     }
     sim::ArrestRun& run = *owned;
+    std::unique_ptr<sim::XyzDump> dump;
+    if (vm.count("dump")) {
+        dump = std::make_unique<sim::XyzDump>(vm["dump"].as<std::string>());
+        dump->write_frame(run.simulation());
+        run.set_sample_observer(
+            [&](const sim::ArrestRun& r) { dump->write_frame(r.simulation()); });
+    }
     const bool progress = vm.count("progress") || isatty(STDERR_FILENO);
     const long checkpoint_every = vm["checkpoint-every"].as<long>();
     if (checkpoint_every < 1)
@@ -317,6 +327,8 @@ int body(int argc, char** argv) {
                           std::to_string(run.simulation().step_count()) +
                           "; no --out file to checkpoint into");
         sim::write_run_file(out_path, run, parameter_list(config), kVersion);
+        if (dump)
+            dump->finish(); // the frames up to the interruption
         std::fprintf(
             stderr,
             "simulate: interrupted at step %ld; checkpoint written to %s (resume with --resume)\n",
@@ -327,6 +339,8 @@ int body(int argc, char** argv) {
 
     if (!out_path.empty())
         sim::write_run_file(out_path, run, parameter_list(config), kVersion);
+    if (dump)
+        dump->finish();
     if (vm.count("timeseries"))
         cli::write_output(vm["timeseries"].as<std::string>(), timeseries_text(run));
     std::ostringstream out;

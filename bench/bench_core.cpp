@@ -4,7 +4,9 @@
 // force loop, neighbor builds and integration go to stderr.
 //
 //   bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] [--seed SEED]
+//              [--driver prescribed|stress]
 #include "sim/cell_driver.hpp"
+#include "sim/cell_dynamics.hpp"
 #include "sim/observables.hpp"
 #include "sim/preparation.hpp"
 #include "sim/simulation.hpp"
@@ -16,6 +18,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <numbers>
 #include <string>
 
 using namespace flowarrest::sim;
@@ -29,6 +32,7 @@ struct Options {
     long steps = -1; // -1: 5000 for N >= 10000, 20000 below
     int repeat = 1;
     unsigned long seed = 1;
+    std::string driver = "prescribed"; // or "stress": Parrinello-Rahman at the measured stress
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -120,6 +124,17 @@ int main(int argc, char** argv) {
         sim.set_driver(
             std::make_unique<PrescribedDeformation>(PrescribedDeformation::simple_shear_xy(1e-3)));
         sim.run(1000);
+        if (o.driver == "stress") {
+            // The cost of stress control: the same sheared state, now driven by the
+            // Parrinello-Rahman cell at the stress it has (so that it keeps flowing).
+            CellDynamicsParams cp;
+            const Mat3 sigma = sim.stress();
+            cp.applied_stress = 0.5 * (sigma + sigma.transpose());
+            const double edge =
+                std::cbrt(static_cast<double>(o.n) * std::numbers::pi / 6.0 * 1.01 / 0.6);
+            cp.mass_w = static_cast<double>(o.n) * edge * edge;
+            sim.set_driver(std::make_unique<ParrinelloRahman>(cp, sim.cell().h()));
+        }
 
         const long rebuilds_before = sim.neighbor_rebuilds();
         const StepTimings before = sim.timings();
@@ -133,13 +148,14 @@ int main(int argc, char** argv) {
         std::printf("%ld\t%.17g\t%d\t%ld\t%.6f\t%.6e\t%ld\t%.4f\n", o.n, o.mu_s, o.threads, o.steps,
                     seconds, throughput, sim.neighbor_rebuilds() - rebuilds_before, z);
         std::fflush(stdout);
-        std::fprintf(stderr,
-                     "bench_core: phi %.4f; listed pairs per particle %.3f; seconds in forces "
-                     "%.3f, neighbors %.3f, integration %.3f\n",
-                     packing_fraction(sim.particles(), sim.cell()),
-                     static_cast<double>(sim.pairs().size()) / static_cast<double>(o.n),
-                     after.forces - before.forces, after.neighbors - before.neighbors,
-                     after.integration - before.integration);
+        std::fprintf(
+            stderr,
+            "bench_core: driver %s; phi %.4f; listed pairs per particle %.3f; seconds in forces "
+            "%.3f, neighbors %.3f, integration %.3f\n",
+            o.driver.c_str(), packing_fraction(sim.particles(), sim.cell()),
+            static_cast<double>(sim.pairs().size()) / static_cast<double>(o.n),
+            after.forces - before.forces, after.neighbors - before.neighbors,
+            after.integration - before.integration);
     }
     return 0;
 }

@@ -13,6 +13,7 @@ add_library(flowarrest_sim SHARED
     preparation.cpp
     simulation.cpp
     trajectory_io.cpp
+    xyz_dump.cpp
 )
 add_library(flowarrest::sim ALIAS flowarrest_sim)
 target_include_directories(flowarrest_sim PUBLIC

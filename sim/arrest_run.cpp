@@ -158,6 +158,8 @@ RunSample ArrestRun::sample_now() const {
 void ArrestRun::record_sample() {
     samples_.push_back(sample_now());
     ++sample_index_;
+    if (observer_)
+        observer_(*this);
 }
 
 double ArrestRun::next_sample_time() const {

@@ -94,6 +94,10 @@ class ArrestRun {
     const ArrestDetector& detector() const { return detector_; }
 
     static double cell_mass(const RunConfig& config);
+    // Called after every time-series sample is recorded (for trajectory dumps).
+    void set_sample_observer(std::function<void(const ArrestRun&)> observer) {
+        observer_ = std::move(observer);
+    }
 
   private:
     RunSample sample_now() const;
@@ -111,6 +115,7 @@ class ArrestRun {
     bool finished_ = false;
     double wall_seconds_ = 0;
     double mu_at_arrest_ = 0, mu_window_used_ = 0;
+    std::function<void(const ArrestRun&)> observer_;
 };
 
 } // namespace flowarrest::sim

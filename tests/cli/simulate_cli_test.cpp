@@ -160,3 +160,25 @@ TEST_F(SimulateCli, SigtermWritesACheckpointAndResumeFinishesTheSameRun) {
     EXPECT_EQ(corrupt.code, 1);
     EXPECT_EQ(lines(corrupt.err), 1);
 }
+
+TEST_F(SimulateCli, ExtendedXyzDumpHasAFramePerSample) {
+    const fs::path xyz = dir_ / "run.xyz";
+    const Result r =
+        run(kQuick + "--dump " + xyz.string() + " --timeseries " + (dir_ / "ts.tsv").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(xyz);
+    std::string line;
+    int frames = 0;
+    while (std::getline(in, line)) {
+        ASSERT_EQ(line, "100");
+        std::getline(in, line);
+        EXPECT_EQ(line.rfind("Lattice=\"", 0), 0u);
+        EXPECT_NE(line.find("Properties=id:I:1:radius:R:1:pos:R:3:velo:R:3"), std::string::npos);
+        for (int k = 0; k < 100; ++k)
+            ASSERT_TRUE(std::getline(in, line));
+        ++frames;
+    }
+    // One frame at t = 0 and one per recorded sample after it.
+    EXPECT_EQ(frames, lines(slurp(dir_ / "ts.tsv")) - 2);
+    EXPECT_FALSE(fs::exists(xyz.string() + ".tmp"));
+}
