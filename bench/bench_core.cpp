@@ -62,9 +62,11 @@ Options parse(int argc, char** argv) {
                 o.repeat = std::stoi(value());
             else if (arg == "--seed")
                 o.seed = std::stoul(value());
+            else if (arg == "--driver")
+                o.driver = value();
             else if (arg == "--help") {
                 std::puts("bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] "
-                          "[--seed SEED]");
+                          "[--seed SEED] [--driver prescribed|stress]");
                 std::exit(0);
             } else
                 usage_error("unknown option " + arg);
@@ -80,6 +82,8 @@ Options parse(int argc, char** argv) {
         usage_error("--repeat must be > 0");
     if (o.steps < 0)
         o.steps = o.n >= 10000 ? 5000 : 20000;
+    if (o.driver != "prescribed" && o.driver != "stress")
+        usage_error("--driver must be prescribed or stress (got " + o.driver + ")");
     return o;
 }
 

@@ -1,17 +1,27 @@
 #!/usr/bin/env bash
-# Cost per step of the stress-controlled cell against the prescribed-deformation driver on
-# the standard scene (N = 10000, mu_s = 0.5, 1 thread): the two alternate R times in one
-# session; prints the medians and their ratio.
+# Cost of the stress-controlled cell per step, against the prescribed-deformation driver, on
+# the standard scene (N = 10000, mu_s = 0.5, 1 thread). The two drivers leave the packing in
+# different states (the Parrinello-Rahman cell relaxes the sheared packing), so their force
+# loops differ; what the driver adds is measured where it runs, in the integration part of
+# the step (cell half kicks, stress), and quoted relative to the whole prescribed step.
+# The drivers alternate R times in one session; medians.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bench="${FLOWARREST_BUILD_DIR:-$root/build}/bin/bench_core"
-repeats="${1:-5}"
-p=() s=()
-for r in $(seq "$repeats"); do
-    p+=("$("$bench" --driver prescribed 2>/dev/null | tail -1 | cut -f5)")
-    s+=("$("$bench" --driver stress 2>/dev/null | tail -1 | cut -f5)")
-done
+repeats="${1:-3}"
+tmp="$(mktemp)"
+trap 'rm -f "$tmp"' EXIT
 median() { printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END {print (NR%2) ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2}'; }
-mp=$(median "${p[@]}") ms=$(median "${s[@]}")
-printf 'driver\tmedian_seconds_5000_steps\nprescribed\t%s\nstress\t%s\nratio\t%s\n' "$mp" "$ms" \
-    "$(awk -v a="$ms" -v b="$mp" 'BEGIN {printf "%.3f", a / b}')"
+pt=() pi=() si=()
+for r in $(seq "$repeats"); do
+    "$bench" --driver prescribed 2> "$tmp" | tail -1 | cut -f5 > "$tmp.total"
+    pt+=("$(cat "$tmp.total")")
+    pi+=("$(sed -n 's/.*integration \([0-9.]*\).*/\1/p' "$tmp")")
+    "$bench" --driver stress 2> "$tmp" > /dev/null
+    si+=("$(sed -n 's/.*integration \([0-9.]*\).*/\1/p' "$tmp")")
+done
+rm -f "$tmp.total"
+mt=$(median "${pt[@]}") mi=$(median "${pi[@]}") ms=$(median "${si[@]}")
+printf 'quantity\tmedian_seconds_per_5000_steps\n'
+printf 'prescribed_step_total\t%s\nprescribed_integration\t%s\nstress_integration\t%s\n' "$mt" "$mi" "$ms"
+awk -v t="$mt" -v a="$mi" -v b="$ms" 'BEGIN {printf "stress_control_overhead\t%.3f\n", (b - a) / t}'

@@ -143,12 +143,15 @@ void Simulation::rebuild_list(bool force_reduction) {
 }
 
 void Simulation::recompute_forces() {
+    stress_valid_ = false;
     sums_ = compute_forces(params_.contact, cell_, neighbors_.pairs(), springs_, params_.dt,
                            params_.drag, particles_, scratch_);
     check_overlap();
 }
 
-Mat3 Simulation::stress() const { return cauchy_stress(particles_, cell_, sums_.virial); }
+Mat3 Simulation::stress() const {
+    return stress_valid_ ? stress_cache_ : cauchy_stress(particles_, cell_, sums_.virial);
+}
 
 void Simulation::step() {
     const double dt = params_.dt;
@@ -156,7 +159,12 @@ void Simulation::step() {
     const Mat3 zero = Mat3::Zero();
 
     const double t0 = omp_get_wtime();
-    driver_->half_kick(cell_, driver_->needs_stress() ? stress() : zero, dt);
+    const bool needs_stress = driver_->needs_stress();
+    if (needs_stress && !stress_valid_) {
+        stress_cache_ = stress();
+        stress_valid_ = true;
+    }
+    driver_->half_kick(cell_, needs_stress ? stress_cache_ : zero, dt);
     kick_particles(particles_, cell_.velocity_gradient(), dt, rotate);
     drift(particles_, cell_, dt, step_ + 1);
     ++step_;
@@ -172,7 +180,12 @@ void Simulation::step() {
     recompute_forces();
     const double t3 = omp_get_wtime();
     kick_particles(particles_, cell_.velocity_gradient(), dt, rotate);
-    driver_->half_kick(cell_, driver_->needs_stress() ? stress() : zero, dt);
+    stress_valid_ = false; // u and the virial are new
+    if (needs_stress) {
+        stress_cache_ = stress();
+        stress_valid_ = true;
+    }
+    driver_->half_kick(cell_, needs_stress ? stress_cache_ : zero, dt);
     const double t4 = omp_get_wtime();
     timings_.integration += (t1 - t0) + (t4 - t3);
     timings_.neighbors += t2 - t1;

@@ -80,7 +80,10 @@ class Simulation {
     // that particle k had in the Particles given to the constructor.
     const Particles& particles() const { return particles_; }
     const std::vector<std::int32_t>& ids() const { return ids_; }
-    Particles& mutable_particles() { return particles_; }
+    Particles& mutable_particles() {
+        stress_valid_ = false;
+        return particles_;
+    }
     const Cell& cell() const { return cell_; }
     const SimulationParams& params() const { return params_; }
     const PairList& pairs() const { return neighbors_.pairs(); }
@@ -116,6 +119,10 @@ class Simulation {
     long rebuilds_ = 0;
     long reductions_ = 0;
     StepTimings timings_;
+    // The stress after a step's second kick is the one the next step's first kick needs
+    // (same u, same virial): computed once, used twice.
+    Mat3 stress_cache_ = Mat3::Zero();
+    bool stress_valid_ = false;
 };
 
 } // namespace flowarrest::sim
