@@ -1,6 +1,8 @@
 #pragma once
-// Typed errors thrown by every flowarrest library (header-only, shared by sim/ and analysis/). They carry a complete one-line message naming the
-// parameter, file, step or particle at fault; the libraries never print or exit.
+// Typed errors thrown by every flowarrest library (header-only, shared by sim/ and analysis/). They
+// carry a complete one-line message naming the parameter, file, step or particle at fault; the
+// libraries never print or exit.
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,6 +23,14 @@ struct NumericalError : std::runtime_error {
 struct IoError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
+
+// "name must be requirement (got value)", the value printed exactly.
+inline std::string must_be(const std::string& name, double value, const char* requirement) {
+    std::ostringstream os;
+    os.precision(17);
+    os << name << " must be " << requirement << " (got " << value << ")";
+    return os.str();
+}
 
 // Throws ConfigError with all problems joined by "; " when the list is not empty.
 inline void throw_if_invalid(const std::vector<std::string>& problems) {

@@ -1,5 +1,7 @@
 #include "sim/arrest.hpp"
 
+#include "common/errors.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -8,10 +10,7 @@ namespace flowarrest::sim {
 std::vector<std::string> ArrestParams::validate() const {
     std::vector<std::string> problems;
     auto say = [&](const char* name, double v, const char* req) {
-        std::ostringstream os;
-        os.precision(17);
-        os << name << " must be " << req << " (got " << v << ")";
-        problems.push_back(os.str());
+        problems.push_back(must_be(name, v, req));
     };
     if (!(std::isfinite(gamma_dot_min) && gamma_dot_min > 0.0))
         say("gamma_dot_min", gamma_dot_min, "> 0");

@@ -13,15 +13,6 @@
 
 namespace flowarrest::sim {
 
-namespace {
-std::string problem(const char* name, double value, const char* requirement) {
-    std::ostringstream os;
-    os.precision(17);
-    os << name << " must be " << requirement << " (got " << value << ")";
-    return os.str();
-}
-} // namespace
-
 std::vector<std::string> RunConfig::validate() const {
     auto problems = PolydispersityParams{n, width, 1.0}.validate();
     for (auto& p : sim.validate())
@@ -29,27 +20,27 @@ std::vector<std::string> RunConfig::validate() const {
     for (auto& p : arrest.validate())
         problems.push_back(p);
     if (!(phi0 > 0.0 && phi0 <= 0.3))
-        problems.push_back(problem("phi0", phi0, "in (0, 0.3] (random insertion)"));
+        problems.push_back(must_be("phi0", phi0, "in (0, 0.3] (random insertion)"));
     if (!(std::isfinite(p_a) && p_a > 0.0))
-        problems.push_back(problem("p_a", p_a, "> 0"));
+        problems.push_back(must_be("p_a", p_a, "> 0"));
     if (!std::isfinite(tau_a))
-        problems.push_back(problem("tau_a", tau_a, "finite"));
+        problems.push_back(must_be("tau_a", tau_a, "finite"));
     if (!(std::isfinite(cell_mass_factor) && cell_mass_factor > 0.0))
-        problems.push_back(problem("cell_mass_factor", cell_mass_factor, "> 0"));
+        problems.push_back(must_be("cell_mass_factor", cell_mass_factor, "> 0"));
     if (!(std::isfinite(cell_damping) && cell_damping >= 0.0))
-        problems.push_back(problem("cell_damping", cell_damping, ">= 0"));
+        problems.push_back(must_be("cell_damping", cell_damping, ">= 0"));
     if (!(std::isfinite(t_max) && t_max > 0.0))
-        problems.push_back(problem("t_max", t_max, "> 0"));
+        problems.push_back(must_be("t_max", t_max, "> 0"));
     if (!(std::isfinite(hold_time) && hold_time >= 0.0))
-        problems.push_back(problem("hold_time", hold_time, ">= 0"));
+        problems.push_back(must_be("hold_time", hold_time, ">= 0"));
     if (!(samples_per_decade > 0.0 && std::isfinite(samples_per_decade)))
-        problems.push_back(problem("samples_per_decade", samples_per_decade, "> 0"));
+        problems.push_back(must_be("samples_per_decade", samples_per_decade, "> 0"));
     if (!(sample_interval > 0.0 && std::isfinite(sample_interval)))
-        problems.push_back(problem("sample_interval", sample_interval, "> 0"));
+        problems.push_back(must_be("sample_interval", sample_interval, "> 0"));
     if (!(mu_window >= 0.0 && std::isfinite(mu_window)))
-        problems.push_back(problem("mu_window", mu_window, ">= 0"));
+        problems.push_back(must_be("mu_window", mu_window, ">= 0"));
     if (mu_every < 1)
-        problems.push_back(problem("mu_every", static_cast<double>(mu_every), ">= 1"));
+        problems.push_back(must_be("mu_every", static_cast<double>(mu_every), ">= 1"));
     return problems;
 }
 
@@ -211,7 +202,7 @@ bool ArrestRun::advance(const std::function<bool()>& pause, long pause_check_ste
 
 void ArrestRun::extend(double t_max) {
     if (!(t_max > config_.t_max))
-        throw ConfigError(problem("t_max of the extension", t_max, "> the run's t_max"));
+        throw ConfigError(must_be("t_max of the extension", t_max, "> the run's t_max"));
     config_.t_max = t_max;
     if (!detector_.arrested())
         finished_ = false;

@@ -24,10 +24,7 @@ const char* to_string(ReferencePolicy p) {
 std::vector<std::string> CellDynamicsParams::validate() const {
     std::vector<std::string> problems;
     auto say = [&](const char* name, double v, const char* req) {
-        std::ostringstream os;
-        os.precision(17);
-        os << name << " must be " << req << " (got " << v << ")";
-        problems.push_back(os.str());
+        problems.push_back(must_be(name, v, req));
     };
     if (!applied_stress.allFinite())
         problems.push_back("applied stress has a non-finite entry");

@@ -1,34 +1,30 @@
 #include "sim/contact_model.hpp"
 
+#include "common/errors.hpp"
+
 #include <cmath>
 #include <sstream>
 
 namespace flowarrest::sim {
 
 namespace {
-std::string problem(const char* name, double value, const char* requirement) {
-    std::ostringstream os;
-    os.precision(17);
-    os << name << " must be " << requirement << " (got " << value << ")";
-    return os.str();
-}
 bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
 } // namespace
 
 std::vector<std::string> ContactParams::validate() const {
     std::vector<std::string> problems;
     if (!(std::isfinite(k_n) && k_n > 0.0))
-        problems.push_back(problem("k_n", k_n, "> 0"));
+        problems.push_back(must_be("k_n", k_n, "> 0"));
     if (!finite_nonnegative(k_t))
-        problems.push_back(problem("k_t", k_t, ">= 0"));
+        problems.push_back(must_be("k_t", k_t, ">= 0"));
     if (mu_s > 0.0 && !(k_t > 0.0))
-        problems.push_back(problem("k_t", k_t, "> 0 when mu_s > 0 (the spring sets F_t)"));
+        problems.push_back(must_be("k_t", k_t, "> 0 when mu_s > 0 (the spring sets F_t)"));
     if (!finite_nonnegative(gamma_n))
-        problems.push_back(problem("gamma_n", gamma_n, ">= 0"));
+        problems.push_back(must_be("gamma_n", gamma_n, ">= 0"));
     if (!finite_nonnegative(gamma_t))
-        problems.push_back(problem("gamma_t", gamma_t, ">= 0"));
+        problems.push_back(must_be("gamma_t", gamma_t, ">= 0"));
     if (!finite_nonnegative(mu_s))
-        problems.push_back(problem("mu_s", mu_s, ">= 0"));
+        problems.push_back(must_be("mu_s", mu_s, ">= 0"));
     return problems;
 }
 

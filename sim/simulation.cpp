@@ -14,30 +14,21 @@
 
 namespace flowarrest::sim {
 
-namespace {
-std::string problem(const char* name, double value, const char* requirement) {
-    std::ostringstream os;
-    os.precision(17);
-    os << name << " must be " << requirement << " (got " << value << ")";
-    return os.str();
-}
-} // namespace
-
 std::vector<std::string> SimulationParams::validate() const {
     auto problems = contact.validate();
     if (!(std::isfinite(dt) && dt > 0.0))
-        problems.push_back(problem("dt", dt, "> 0"));
+        problems.push_back(must_be("dt", dt, "> 0"));
     if (!(std::isfinite(skin) && skin > 0.0))
-        problems.push_back(problem("skin", skin, "> 0"));
+        problems.push_back(must_be("skin", skin, "> 0"));
     if (!(std::isfinite(drag) && drag >= 0.0))
-        problems.push_back(problem("drag", drag, ">= 0"));
+        problems.push_back(must_be("drag", drag, ">= 0"));
     if (!(max_overlap_ratio > 0.0 && max_overlap_ratio < 1.0))
-        problems.push_back(problem("max_overlap_ratio", max_overlap_ratio, "in (0, 1)"));
+        problems.push_back(must_be("max_overlap_ratio", max_overlap_ratio, "in (0, 1)"));
     if (sort_interval < 0)
-        problems.push_back(problem("sort_interval", static_cast<double>(sort_interval), ">= 0"));
+        problems.push_back(must_be("sort_interval", static_cast<double>(sort_interval), ">= 0"));
     if (finite_check_interval < 1)
         problems.push_back(
-            problem("finite_check_interval", static_cast<double>(finite_check_interval), ">= 1"));
+            must_be("finite_check_interval", static_cast<double>(finite_check_interval), ">= 1"));
     return problems;
 }
 
@@ -94,7 +85,7 @@ void Simulation::set_contact_params(const ContactParams& contact) {
 
 void Simulation::set_drag(double drag) {
     if (!(std::isfinite(drag) && drag >= 0.0))
-        throw ConfigError(problem("drag", drag, ">= 0"));
+        throw ConfigError(must_be("drag", drag, ">= 0"));
     params_.drag = drag;
 }
 
