@@ -52,19 +52,23 @@ double ArrestRun::cell_mass(const RunConfig& c) {
     return c.cell_mass_factor * nd * edge * edge;
 }
 
+CellDynamicsParams ArrestRun::cell_dynamics_params(const RunConfig& c) {
+    CellDynamicsParams cp;
+    cp.applied_stress = CellDynamicsParams::paper_stress(c.p_a, c.tau_a);
+    cp.mass_w = cell_mass(c);
+    cp.damping = c.cell_damping;
+    cp.reference = c.reference;
+    cp.reset_interval = c.reference_reset_interval;
+    return cp;
+}
+
 ArrestRun::ArrestRun(const RunConfig& config) : config_(config), detector_(config.arrest) {
     throw_if_invalid(config_.validate());
     Particles p = make_polydisperse({config_.n, config_.width, 1.0}, config_.seed);
     const Cell cell = Cell::cube(cube_edge_for_packing_fraction(p, config_.phi0));
     // Positions from a stream of their own, so that the diameters do not depend on them.
     random_insertion(p, cell, config_.seed ^ 0x5eed5eed5eed5eedULL);
-    CellDynamicsParams cp;
-    cp.applied_stress = CellDynamicsParams::paper_stress(config_.p_a, config_.tau_a);
-    cp.mass_w = cell_mass(config_);
-    cp.damping = config_.cell_damping;
-    cp.reference = config_.reference;
-    cp.reset_interval = config_.reference_reset_interval;
-    auto driver = std::make_unique<ParrinelloRahman>(cp, cell.h());
+    auto driver = std::make_unique<ParrinelloRahman>(cell_dynamics_params(config_), cell.h());
     driver_ = driver.get();
     solid_volume_ = solid_volume(p);
     sim_ = std::make_unique<Simulation>(std::move(p), cell, config_.sim, std::move(driver));
@@ -74,13 +78,8 @@ ArrestRun::ArrestRun(const RunConfig& config) : config_(config), detector_(confi
 ArrestRun::ArrestRun(const RunConfig& config, const RunCheckpoint& cp)
     : config_(config), detector_(config.arrest) {
     throw_if_invalid(config_.validate());
-    CellDynamicsParams cdp;
-    cdp.applied_stress = CellDynamicsParams::paper_stress(config_.p_a, config_.tau_a);
-    cdp.mass_w = cell_mass(config_);
-    cdp.damping = config_.cell_damping;
-    cdp.reference = config_.reference;
-    cdp.reset_interval = config_.reference_reset_interval;
-    auto driver = std::make_unique<ParrinelloRahman>(cdp, cp.reference_cell);
+    auto driver =
+        std::make_unique<ParrinelloRahman>(cell_dynamics_params(config_), cp.reference_cell);
     driver->restore(cp.reference_cell, cp.half_kicks);
     driver_ = driver.get();
     solid_volume_ = solid_volume(cp.simulation.particles);

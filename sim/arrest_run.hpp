@@ -94,6 +94,7 @@ class ArrestRun {
     const ArrestDetector& detector() const { return detector_; }
 
     static double cell_mass(const RunConfig& config);
+    static CellDynamicsParams cell_dynamics_params(const RunConfig& config);
     // Called after every time-series sample is recorded (for trajectory dumps).
     void set_sample_observer(std::function<void(const ArrestRun&)> observer) {
         observer_ = std::move(observer);
