@@ -19,7 +19,7 @@ for seed in 1 2 3 4; do
         --t-max 3e4 > "$runs.$seed" &
 done
 wait
-{ "$bin/simulate" --help >/dev/null; printf 'mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s\n'; cat "$runs".?; } > "$runs"
+{ printf 'mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s\n'; cat "$runs".?; } > "$runs"
 cat "$runs"
 "$bin/postprocess" ensemble --resamples 10000 "$runs"
 echo "== postprocess on $sample (docs/statistics.md)" >&2
