@@ -1,6 +1,6 @@
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 
-add_library(flowarrest_cli STATIC cli.cpp)
+add_library(flowarrest_cli STATIC cli.cpp output_table.cpp)
 target_include_directories(flowarrest_cli PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
     $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
@@ -14,3 +14,7 @@ target_link_libraries(postprocess PRIVATE flowarrest::analysis flowarrest::sim f
 add_executable(simulate simulate.cpp)
 target_link_libraries(simulate PRIVATE flowarrest::sim flowarrest_cli OpenMP::OpenMP_CXX
     flowarrest_warnings flowarrest_optimise)
+
+add_executable(tabulate tabulate.cpp)
+target_link_libraries(tabulate PRIVATE flowarrest::analysis flowarrest_cli flowarrest_warnings
+    flowarrest_optimise)

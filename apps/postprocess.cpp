@@ -206,8 +206,8 @@ int body(int argc, char** argv) {
             comment << " resamples=" << boot.resamples << " seed=" << boot.seed;
         }
     }
-    const std::string text = vm.count("json") ? postprocess::render_json(table)
-                                              : postprocess::render_tsv(table, comment.str());
+    const std::string text =
+        vm.count("json") ? cli::render_json(table) : cli::render_tsv(table, comment.str());
     cli::write_output(vm["out"].as<std::string>(), text);
     return cli::kExitOk;
 }

@@ -18,30 +18,6 @@ using analysis::FitStatus;
 
 namespace {
 
-std::string field_text(const Field& f) {
-    if (const auto* d = std::get_if<double>(&f))
-        return cli::format_number(*d);
-    if (const auto* l = std::get_if<long>(&f))
-        return std::to_string(*l);
-    if (const auto* s = std::get_if<std::string>(&f))
-        return *s;
-    return "NA";
-}
-
-std::string json_string(const std::string& s) {
-    std::string out = "\"";
-    for (char c : s) {
-        if (c == '"' || c == '\\')
-            out += '\\';
-        if (c == '\t') {
-            out += "\\t";
-            continue;
-        }
-        out += c;
-    }
-    return out + "\"";
-}
-
 std::string line_of(const analysis::Table& t, std::size_t row) {
     return t.source + ":" + std::to_string(t.lines[row]);
 }
@@ -51,49 +27,6 @@ Field number_or_undefined(bool defined, double v) {
 }
 
 } // namespace
-
-std::string render_tsv(const OutputTable& table, const std::string& header_comment) {
-    std::string out;
-    if (!header_comment.empty())
-        out += "# " + header_comment + "\n";
-    for (std::size_t c = 0; c < table.columns.size(); ++c) {
-        if (c)
-            out += '\t';
-        out += table.columns[c];
-    }
-    out += '\n';
-    for (const auto& row : table.rows) {
-        for (std::size_t c = 0; c < row.size(); ++c) {
-            if (c)
-                out += '\t';
-            out += field_text(row[c]);
-        }
-        out += '\n';
-    }
-    return out;
-}
-
-std::string render_json(const OutputTable& table) {
-    std::string out = "[\n";
-    for (std::size_t r = 0; r < table.rows.size(); ++r) {
-        out += "  {";
-        for (std::size_t c = 0; c < table.columns.size(); ++c) {
-            const Field& f = table.rows[r][c];
-            if (c)
-                out += ", ";
-            out += json_string(table.columns[c]);
-            out += ": ";
-            if (std::holds_alternative<std::string>(f))
-                out += json_string(std::get<std::string>(f));
-            else if (std::holds_alternative<Undefined>(f))
-                out += "null";
-            else
-                out += field_text(f);
-        }
-        out += r + 1 < table.rows.size() ? "},\n" : "}\n";
-    }
-    return out + "]\n";
-}
 
 Sample extract_sample(const analysis::Table& table, const SampleColumns& columns) {
     std::string time = columns.time;
@@ -253,8 +186,9 @@ OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
         }
     }
     OutputTable out;
-    out.columns = {"mu_s",    "tau_a",   "mu",    "n",        "n_arrested", "m",   "s",     "tbar",
-                   "tbar_lo", "tbar_hi", "delta", "delta_lo", "delta_hi",   "phi", "status"};
+    out.columns = {"mu_s",     "tau_a", "mu",      "n",       "n_arrested", "m",
+                   "s",        "tbar",  "tbar_lo", "tbar_hi", "delta",      "delta_lo",
+                   "delta_hi", "phi",   "phi_sd",  "status"};
     analysis::BootstrapOptions options;
     options.resamples = settings.resamples;
     options.seed = settings.seed;
@@ -281,12 +215,17 @@ OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
                 row.push_back(iv->bca_low);
                 row.push_back(iv->bca_high);
             }
-            double phi = 0.0;
+            // Mean and (population) standard deviation of phi over the arrested runs.
+            double phi = 0.0, phi_sq = 0.0;
             for (double v : g.phi_arrested)
                 phi += v;
-            row.push_back(phi / static_cast<double>(g.phi_arrested.size()));
+            phi /= static_cast<double>(g.phi_arrested.size());
+            for (double v : g.phi_arrested)
+                phi_sq += (v - phi) * (v - phi);
+            row.push_back(phi);
+            row.push_back(std::sqrt(phi_sq / static_cast<double>(g.phi_arrested.size())));
         } else {
-            for (int k = 0; k < 7; ++k)
+            for (int k = 0; k < 8; ++k)
                 row.push_back(Undefined{});
             status = "no arrests";
         }

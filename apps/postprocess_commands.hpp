@@ -5,6 +5,7 @@
 #include "analysis/divergence_fit.hpp"
 #include "analysis/survival.hpp"
 #include "analysis/table_io.hpp"
+#include "apps/output_table.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -14,16 +15,9 @@
 
 namespace flowarrest::postprocess {
 
-// A cell of the output: a number, a word, or "undefined" (NA in TSV, null in JSON).
-struct Undefined {};
-using Field = std::variant<double, long, std::string, Undefined>;
-
-struct OutputTable {
-    std::vector<std::string> columns;
-    std::vector<std::vector<Field>> rows;
-};
-std::string render_tsv(const OutputTable& table, const std::string& header_comment);
-std::string render_json(const OutputTable& table);
+using cli::Field;
+using cli::OutputTable;
+using cli::Undefined;
 
 // A sample of arrest times with its censoring, taken from one table.
 struct SampleColumns {

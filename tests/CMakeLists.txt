@@ -45,8 +45,9 @@ endforeach()
 # The executables as a user runs them.
 add_executable(postprocess_cli_test cli/postprocess_cli_test.cpp)
 target_link_libraries(postprocess_cli_test PRIVATE GTest::gtest GTest::gtest_main flowarrest_warnings)
-target_compile_definitions(postprocess_cli_test PRIVATE POSTPROCESS_BIN="$<TARGET_FILE:postprocess>")
-add_dependencies(postprocess_cli_test postprocess)
+target_compile_definitions(postprocess_cli_test PRIVATE POSTPROCESS_BIN="$<TARGET_FILE:postprocess>"
+    TABULATE_BIN="$<TARGET_FILE:tabulate>")
+add_dependencies(postprocess_cli_test postprocess tabulate)
 gtest_discover_tests(postprocess_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(simulate_cli_test cli/simulate_cli_test.cpp)

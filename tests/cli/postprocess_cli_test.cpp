@@ -171,6 +171,34 @@ TEST_F(PostprocessCli, EnsemblePipesIntoPowerlaw) {
     ASSERT_EQ(p.code, 0) << p.err;
     EXPECT_EQ(count_lines(p.out), 2 + 2); // one row per friction
     EXPECT_NE(p.out.find("\tok\t"), std::string::npos) << p.out;
+    // tabulate: one row per friction from both tables, in any order.
+    std::ofstream(dir_ / "powerlaw.tsv") << p.out;
+    const std::string tab = std::string(TABULATE_BIN) + " " + (dir_ / "powerlaw.tsv").string() +
+                            " " + ensemble.string() + " > " + (dir_ / "table.tsv").string();
+    ASSERT_EQ(WEXITSTATUS(std::system(tab.c_str())), 0);
+    const std::string table = slurp(dir_ / "table.tsv");
+    EXPECT_EQ(count_lines(table), 2 + 2) << table;
+    EXPECT_NE(
+        table.find(
+            "mu_s\tmu_c\tmu_c_err\tphi_c\tphi_c_err\talpha\talpha_err\tt0\tn_runs\tn_arrested"),
+        std::string::npos);
+    // phi_c: every synthetic run has phi = 0.6 (the mean is 0.6 to round-off, its error ~1e-16).
+    EXPECT_NE(table.find("\t0.6000000000000"), std::string::npos) << table;
+    EXPECT_NE(table.find("\t360\t360\n"), std::string::npos) << table; // 6 x 60 runs, all arrested
+    const std::string md = std::string(TABULATE_BIN) + " --format markdown " + ensemble.string() +
+                           " " + (dir_ / "powerlaw.tsv").string() + " > " +
+                           (dir_ / "table.md").string();
+    ASSERT_EQ(WEXITSTATUS(std::system(md.c_str())), 0);
+    EXPECT_EQ(slurp(dir_ / "table.md").rfind("| mu_s | mu_c |", 0), 0u);
+    const std::string tex = std::string(TABULATE_BIN) + " --format latex " + ensemble.string() +
+                            " " + (dir_ / "powerlaw.tsv").string() + " > " +
+                            (dir_ / "table.tex").string();
+    ASSERT_EQ(WEXITSTATUS(std::system(tex.c_str())), 0);
+    EXPECT_NE(slurp(dir_ / "table.tex").find("\\begin{tabular}"), std::string::npos);
+    const std::string bad =
+        std::string(TABULATE_BIN) + " " + in.string() + " 2> " + (dir_ / "tab.err").string();
+    EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 1); // simulate records are neither table
+    EXPECT_NE(slurp(dir_ / "tab.err").find("neither an ensemble table"), std::string::npos);
     // The same through a pipe.
     const std::string cmd = std::string(POSTPROCESS_BIN) + " ensemble --resamples 2000 " +
                             in.string() + " | " + POSTPROCESS_BIN + " powerlaw > " +

@@ -1,0 +1,148 @@
+// tabulate: mu_c, phi_c and alpha versus friction mu_s from postprocess's ensemble and
+// powerlaw tables (files or stdin, in any order), as TSV, Markdown or LaTeX.
+//   tabulate [--format tsv|markdown|latex] FILE...
+#include "common/errors.hpp"
+
+#include "analysis/table_io.hpp"
+#include "apps/cli.hpp"
+#include "apps/output_table.hpp"
+#include "sim/version.hpp"
+
+#include <boost/program_options.hpp>
+
+#include <array>
+#include <cmath>
+#include <iostream>
+#include <map>
+
+namespace po = boost::program_options;
+using namespace flowarrest;
+
+namespace {
+
+struct FrictionRow {
+    bool has_fit = false;
+    double mu_c = 0, mu_c_err = 0, alpha = 0, alpha_err = 0, t0 = 0;
+    bool errors_defined = false;
+    long n_runs = 0, n_arrested = 0;
+    // ensemble groups: (mean mu, phi, phi_sd, n_arrested)
+    std::vector<std::array<double, 4>> groups;
+};
+
+bool is_undefined(double v) { return analysis::Table::missing(v); }
+
+int body(int argc, char** argv) {
+    po::options_description options("Options");
+    options.add_options()("help,h", "this help")("version", "print the version")(
+        "format", po::value<std::string>()->default_value("tsv"), "tsv, markdown or latex")(
+        "out,o", po::value<std::string>()->default_value("-"), "output file, - = stdout")(
+        "files", po::value<std::vector<std::string>>(), "ensemble and powerlaw tables");
+    po::positional_options_description positional;
+    positional.add("files", -1);
+    po::variables_map vm;
+    po::store(po::command_line_parser(argc, argv).options(options).positional(positional).run(),
+              vm);
+    po::notify(vm);
+    if (vm.count("help")) {
+        std::cout
+            << "usage: tabulate [--format tsv|markdown|latex] FILE...\n"
+               "One row per friction mu_s: mu_c and alpha (with errors) and t0 from powerlaw\n"
+               "rows; phi_c = mean phi of the arrested runs at the largest stress ratio below\n"
+               "mu_c (PRL), its error the standard error of that mean; runs and arrests from\n"
+               "ensemble rows.\n\n"
+            << options;
+        return cli::kExitOk;
+    }
+    if (vm.count("version")) {
+        std::cout << "tabulate (flowarrest) " << kVersion << "\n";
+        return cli::kExitOk;
+    }
+    const std::string format = vm["format"].as<std::string>();
+    if (format != "tsv" && format != "markdown" && format != "latex")
+        throw ConfigError("--format must be tsv, markdown or latex (got " + format + ")");
+    const auto files = vm.count("files") ? vm["files"].as<std::vector<std::string>>()
+                                         : std::vector<std::string>{"-"};
+
+    std::map<double, FrictionRow> rows;
+    for (const auto& path : files) {
+        const analysis::Table t = analysis::read_table_file(path);
+        if (t.find("mu_c") >= 0) { // powerlaw output
+            const auto& mu_s = t.column("mu_s");
+            for (std::size_t i = 0; i < t.rows(); ++i) {
+                FrictionRow& r = rows[mu_s[i]];
+                r.has_fit = true;
+                r.mu_c = t.column("mu_c")[i];
+                r.alpha = t.column("alpha")[i];
+                r.t0 = t.column("t0")[i];
+                r.mu_c_err = t.column("se_mu_c")[i];
+                r.alpha_err = t.column("se_alpha")[i];
+                r.errors_defined = !is_undefined(r.mu_c_err) && !is_undefined(r.alpha_err);
+            }
+        } else if (t.find("tau_a") >= 0 && t.find("n_arrested") >= 0) { // ensemble output
+            const auto& mu_s = t.column("mu_s");
+            for (std::size_t i = 0; i < t.rows(); ++i) {
+                FrictionRow& r = rows[mu_s[i]];
+                r.n_runs += static_cast<long>(t.column("n")[i]);
+                const double arrested = t.column("n_arrested")[i];
+                r.n_arrested += static_cast<long>(arrested);
+                r.groups.push_back(
+                    {t.column("mu")[i], t.column("phi")[i], t.column("phi_sd")[i], arrested});
+            }
+        } else {
+            throw IoError(path + ": neither an ensemble table (mu_s, tau_a, n_arrested, ...) nor a "
+                                 "powerlaw table (mu_s, mu_c, ...)");
+        }
+    }
+
+    cli::OutputTable out;
+    out.columns = {"mu_s",  "mu_c",      "mu_c_err", "phi_c",  "phi_c_err",
+                   "alpha", "alpha_err", "t0",       "n_runs", "n_arrested"};
+    for (const auto& [mu_s, r] : rows) {
+        std::vector<cli::Field> row{mu_s};
+        if (r.has_fit) {
+            row.push_back(r.mu_c);
+            row.push_back(r.errors_defined ? cli::Field{r.mu_c_err} : cli::Field{cli::Undefined{}});
+        } else {
+            row.push_back(cli::Undefined{});
+            row.push_back(cli::Undefined{});
+        }
+        // phi_c: the largest mean mu below mu_c among groups with arrests.
+        const std::array<double, 4>* best = nullptr;
+        for (const auto& g : r.groups)
+            if (r.has_fit && g[0] < r.mu_c && g[3] > 0 && !is_undefined(g[1]) &&
+                (!best || g[0] > (*best)[0]))
+                best = &g;
+        if (best) {
+            row.push_back((*best)[1]);
+            if ((*best)[3] >= 2 && !is_undefined((*best)[2]))
+                row.push_back((*best)[2] / std::sqrt((*best)[3] - 1.0)); // sd (population) -> se
+            else
+                row.push_back(cli::Undefined{});
+        } else {
+            row.push_back(cli::Undefined{});
+            row.push_back(cli::Undefined{});
+        }
+        if (r.has_fit) {
+            row.push_back(r.alpha);
+            row.push_back(r.errors_defined ? cli::Field{r.alpha_err}
+                                           : cli::Field{cli::Undefined{}});
+            row.push_back(r.t0);
+        } else {
+            for (int k = 0; k < 3; ++k)
+                row.push_back(cli::Undefined{});
+        }
+        row.push_back(r.n_runs);
+        row.push_back(r.n_arrested);
+        out.rows.push_back(std::move(row));
+    }
+    const std::string text = format == "tsv"
+                                 ? cli::render_tsv(out, std::string("tabulate ") + kVersion)
+                             : format == "markdown" ? cli::render_markdown(out)
+                                                    : cli::render_latex(out);
+    cli::write_output(vm["out"].as<std::string>(), text);
+    return cli::kExitOk;
+}
+
+} // namespace
+
+int main(int argc, char** argv) { return cli::run_main("tabulate", body, argc, argv); }
