@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <sstream>
 
@@ -243,15 +244,23 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
         columns.use_intervals && table.find(columns.lo) >= 0 && table.find(columns.hi) >= 0;
     const bool grouped = table.find(columns.group) >= 0;
     // Rows with a missing (NA) value, such as an ensemble group without arrests, are skipped.
+    // Their number is reported on stderr (stdout carries data only).
     std::map<double, std::vector<std::size_t>> groups;
     for (std::size_t i = 0; i < table.rows(); ++i) {
         bool missing = analysis::Table::missing(mu[i]) || analysis::Table::missing(tbar[i]);
+        // A zero-width interval (a group with a single arrest) carries no weight: skipped too.
         if (intervals)
             missing = missing || analysis::Table::missing(table.column(columns.lo)[i]) ||
-                      analysis::Table::missing(table.column(columns.hi)[i]);
+                      analysis::Table::missing(table.column(columns.hi)[i]) ||
+                      !(table.column(columns.lo)[i] < table.column(columns.hi)[i]);
         if (!missing)
             groups[grouped ? table.column(columns.group)[i] : 0.0].push_back(i);
     }
+    std::size_t used = 0;
+    for (const auto& [key, rows] : groups) used += rows.size();
+    if (used < table.rows())
+        std::fprintf(stderr, "postprocess: powerlaw: skipped %zu of %zu rows (NA, or a zero-width interval)\n",
+                     table.rows() - used, table.rows());
     if (groups.empty())
         throw IoError(table.source + ": no row with every column needed by powerlaw");
     OutputTable out;
@@ -272,14 +281,21 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
             }
         }
         const auto fit = analysis::fit_divergence(m, y, lo, hi, options);
-        if (fit.status == FitStatus::invalid_input)
-            throw IoError(table.source +
-                          (grouped ? " (" + columns.group + " = " + cli::format_number(key) + ")"
-                                   : std::string()) +
-                          ": " + fit.message);
         std::vector<Field> row;
         if (grouped)
             row.push_back(key);
+        if (fit.status == FitStatus::invalid_input) {
+            // A group the fit cannot use (too few points, all mu equal): a row that says so,
+            // so that the other frictions of a pipeline still come through.
+            row.push_back(static_cast<long>(m.size()));
+            for (int k = 0; k < 11; ++k)
+                row.push_back(Undefined{});
+            row.insert(row.end(), {std::string(to_string(fit.residuals)),
+                                   static_cast<long>(fit.weighted),
+                                   std::string(to_string(fit.status)), fit.message});
+            out.rows.push_back(std::move(row));
+            continue;
+        }
         const bool se = fit.std_errors_defined;
         row.insert(row.end(),
                    {static_cast<long>(m.size()), fit.mu_c, number_or_undefined(se, fit.se_mu_c),

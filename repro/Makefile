@@ -1,0 +1,64 @@
+# The paper's pipeline: simulate -> postprocess -> tabulate -> gnuplot.
+#   make -C repro SCALE=smoke|laptop|paper [-j N]
+# One target per run (make -j parallelises; an interrupted make resumes; a changed scale file
+# reruns what it defines). Outputs in repro/out/$(SCALE)/.
+SCALE ?= smoke
+ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))/..)
+BIN ?= $(ROOT)/build/bin
+include $(ROOT)/repro/scales/$(SCALE).mk
+OUT := $(ROOT)/repro/out/$(SCALE)
+SCALE_FILE := $(ROOT)/repro/scales/$(SCALE).mk
+
+# run files: $(OUT)/runs/<friction>/<tau>/<seed>.tsv
+RUNS := $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(foreach s,$(SEEDS),$(OUT)/runs/$(f)/$(t)/$(s).tsv)))
+RECORD_HEADER := mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s
+
+.PHONY: all runs clean
+all: $(OUT)/table.tsv $(OUT)/table.md $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
+runs: $(RUNS)
+
+define RUN_RULE
+$(OUT)/runs/$(1)/$(2)/%.tsv: $(SCALE_FILE) $(SCENE)
+	@mkdir -p $$(@D)
+	$(BIN)/simulate --scene $(SCENE) --n $(N) --mu-s $(MU_S_$(1)) --tau $(2) --seed $$* \
+	    --t-max $(T_MAX) --out $$(@:.tsv=.h5) --timeseries $$(@:.tsv=.series.tsv) > $$@.tmp
+	mv $$@.tmp $$@
+endef
+$(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(eval $(call RUN_RULE,$(f),$(t)))))
+
+$(OUT)/runs.tsv: $(RUNS)
+	printf '$(RECORD_HEADER)\n' > $@.tmp
+	cat $(RUNS) >> $@.tmp
+	mv $@.tmp $@
+
+$(OUT)/ensemble.tsv: $(OUT)/runs.tsv
+	$(BIN)/postprocess ensemble --resamples $(RESAMPLES) --out $@ $<
+
+$(OUT)/powerlaw.tsv: $(OUT)/ensemble.tsv
+	$(BIN)/postprocess powerlaw --out $@ $<
+
+$(OUT)/table.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
+	$(BIN)/tabulate --out $@ $^
+
+$(OUT)/table.md: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
+	$(BIN)/tabulate --format markdown --out $@ $^
+
+# Fig. 2: gamma_dot(t) and phi(t) of seed 1 at every stress of one friction.
+FIG2_SERIES := $(foreach t,$(TAUS_$(FIG2_FRICTION)),$(OUT)/runs/$(FIG2_FRICTION)/$(t)/1.tsv)
+$(OUT)/fig2.png: $(FIG2_SERIES) $(ROOT)/repro/plots/fig2.gp
+	gnuplot -e "files='$(FIG2_SERIES:.tsv=.series.tsv)'; out='$(OUT)/fig2'" $(ROOT)/repro/plots/fig2.gp
+
+# Fig. 3: survival of t_c per (mu_s, tau_a) group with the fitted log-normal.
+$(OUT)/fig3.png: $(OUT)/runs.tsv $(OUT)/ensemble.tsv $(ROOT)/repro/plots/fig3.sh
+	bash $(ROOT)/repro/plots/fig3.sh $(BIN) $(OUT)
+
+# Fig. 4: mean t_c against mu with the power-law fits, and Delta against mu.
+$(OUT)/fig4.png: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv $(ROOT)/repro/plots/fig4.sh
+	bash $(ROOT)/repro/plots/fig4.sh $(OUT)
+
+# Fig. 5: mu_c and phi_c against mu_s with the reference values, and alpha against mu_s.
+$(OUT)/fig5.png: $(OUT)/table.tsv $(ROOT)/repro/plots/fig5.gp
+	gnuplot -e "table='$(OUT)/table.tsv'; out='$(OUT)/fig5'" $(ROOT)/repro/plots/fig5.gp
+
+clean:
+	rm -rf $(OUT)

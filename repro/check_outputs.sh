@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Checks that a pipeline run produced every figure (PNG and PDF, non-empty) and the table
+# (TSV with one row per friction, Markdown). Usage: repro/check_outputs.sh SCALE
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+out="$root/repro/out/${1:-smoke}"
+status=0
+for f in fig2 fig3 fig4 fig5; do
+    for ext in png pdf; do
+        if [ ! -s "$out/$f.$ext" ]; then echo "check_outputs: missing or empty $out/$f.$ext" >&2; status=1; fi
+    done
+done
+for f in table.tsv table.md ensemble.tsv powerlaw.tsv runs.tsv; do
+    if [ ! -s "$out/$f" ]; then echo "check_outputs: missing or empty $out/$f" >&2; status=1; fi
+done
+frictions=$(tail -n +3 "$out/table.tsv" | wc -l)
+if [ "$frictions" -lt 2 ]; then echo "check_outputs: table.tsv has $frictions friction rows" >&2; status=1; fi
+[ $status -eq 0 ] && echo "check_outputs: all figures and the table are in $out" >&2
+exit $status

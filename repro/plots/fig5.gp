@@ -1,0 +1,40 @@
+# Fig. 5: mu_c and phi_c against mu_s (measured, with the PRL's stated values and published
+# references; [approx.] = quoted from memory in METHOD.md section 9), and alpha against mu_s.
+# Variables: table (tabulate's TSV), out.
+set datafile commentschars "#"
+set datafile missing "NA"
+set datafile separator "\t"
+$prl_mu << EOD
+1.0	0.35
+EOD
+$prl_phi << EOD
+0.001	0.64
+1.0	0.59
+EOD
+$boyer << EOD
+1.0	0.32
+1.0	0.585
+EOD
+$peyneau << EOD
+0.0006	0.10
+0.0006	0.639
+EOD
+do for [kind in "png pdf"] {
+    if (kind eq "png") { set terminal pngcairo size 1000,420 font ",11"; set output out.".png" }
+    else { set terminal pdfcairo size 10in,4.2in font ",11"; set output out.".pdf" }
+    set multiplot layout 1,2
+    set logscale x; set xrange [5e-4:2]; set xlabel "mu_s"
+    set yrange [0:0.8]; set ylabel "mu_c, phi_c"; set key top left font ",9"
+    set title "(a) critical stress ratio and density"
+    plot table using 1:2:3 every ::1 with yerrorbars pt 7 lc rgb "blue" title "mu_c (this run)", \
+         table using 1:4:5 every ::1 with yerrorbars pt 6 lc rgb "red" title "phi_c (this run)", \
+         $prl_mu using 1:2 with points pt 9 ps 1.5 lc rgb "blue" title "mu_c = 0.35, PRL", \
+         $prl_phi using 1:2 with points pt 8 ps 1.5 lc rgb "red" title "phi_c = 0.64 / 0.59, PRL", \
+         $boyer using 1:2 with points pt 2 ps 1.3 lc rgb "black" title "Boyer 2011 (mu_1, phi_m) [approx.]", \
+         $peyneau using 1:2 with points pt 1 ps 1.3 lc rgb "gray40" title "Peyneau-Roux 2008, mu_s = 0 [approx.]"
+    set yrange [0:*]; set ylabel "alpha"; set title "(b) divergence exponent"; set key top right
+    plot table using 1:6:7 every ::1 with yerrorbars pt 7 lc rgb "dark-green" title "alpha (this run)", \
+         1 with lines dt 2 lc rgb "black" title "alpha = 1 (PRL, low and high mu_s)"
+    unset multiplot
+    unset logscale
+}

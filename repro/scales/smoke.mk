@@ -1,0 +1,12 @@
+# SCALE=smoke: checks that every figure and the table are produced (minutes on 2 cores).
+N := 150
+SCENE := $(ROOT)/data/scenes/small.ini
+T_MAX := 6000
+SEEDS := 1 2 3 4
+FRICTIONS := low high
+MU_S_low := 0.001
+MU_S_high := 1
+TAUS_low := 1e-6 2e-6 3e-6 4e-6
+TAUS_high := 3e-6 6e-6 9e-6 1.2e-5
+FIG2_FRICTION := high
+RESAMPLES := 2000
