@@ -13,7 +13,7 @@ SCALE_FILE := $(ROOT)/repro/scales/$(SCALE).mk
 RUNS := $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(foreach s,$(SEEDS),$(OUT)/runs/$(f)/$(t)/$(s).tsv)))
 RECORD_HEADER := mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s
 
-.PHONY: all runs clean
+.PHONY: all runs extend clean
 all: $(OUT)/table.tsv $(OUT)/table.md $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
 runs: $(RUNS)
 
@@ -59,6 +59,17 @@ $(OUT)/fig4.png: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv $(ROOT)/repro/plots/fig
 # Fig. 5: mu_c and phi_c against mu_s with the reference values, and alpha against mu_s.
 $(OUT)/fig5.png: $(OUT)/table.tsv $(ROOT)/repro/plots/fig5.gp
 	gnuplot -e "table='$(OUT)/table.tsv'; out='$(OUT)/fig5'" $(ROOT)/repro/plots/fig5.gp
+
+# Censored runs continue from their run file to T_EXTEND (simulate --resume --t-max), instead
+# of being rerun; then the tables and figures are remade. make extend T_EXTEND=4e4
+T_EXTEND ?= $(shell awk 'BEGIN {print 2 * $(T_MAX)}')
+JOBS ?= $(shell nproc)
+extend: $(RUNS)
+	@printf '%s\n' $(RUNS) | xargs -P $(JOBS) -I{} sh -c 'f={}; b=$${f%.tsv}; \
+	    if [ "$$(cut -f6 $$f)" = 0 ]; then \
+	        $(BIN)/simulate --resume $$b.h5 --t-max $(T_EXTEND) --timeseries $$b.series.tsv > $$f.tmp && mv $$f.tmp $$f; \
+	    fi'
+	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) SCALE=$(SCALE) all
 
 clean:
 	rm -rf $(OUT)
