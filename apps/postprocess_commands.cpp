@@ -211,10 +211,12 @@ OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
         std::string status = fit.ok() ? "ok" : std::string("lognormal ") + to_string(fit.status);
         if (!arrested_t.empty()) {
             const auto b = analysis::bootstrap_mean_and_delta(arrested_t, options);
+            // One arrest has no spread: its interval is undefined, not of zero width.
+            const bool spread = arrested_t.size() >= 2;
             for (const auto* iv : {&b.mean, &b.delta}) {
                 row.push_back(iv->estimate);
-                row.push_back(iv->bca_low);
-                row.push_back(iv->bca_high);
+                row.push_back(number_or_undefined(spread, iv->bca_low));
+                row.push_back(number_or_undefined(spread, iv->bca_high));
             }
             // Mean and (population) standard deviation of phi over the arrested runs.
             double phi = 0.0, phi_sq = 0.0;
@@ -248,18 +250,17 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
     std::map<double, std::vector<std::size_t>> groups;
     for (std::size_t i = 0; i < table.rows(); ++i) {
         bool missing = analysis::Table::missing(mu[i]) || analysis::Table::missing(tbar[i]);
-        // A zero-width interval (a group with a single arrest) carries no weight: skipped too.
         if (intervals)
             missing = missing || analysis::Table::missing(table.column(columns.lo)[i]) ||
-                      analysis::Table::missing(table.column(columns.hi)[i]) ||
-                      !(table.column(columns.lo)[i] < table.column(columns.hi)[i]);
+                      analysis::Table::missing(table.column(columns.hi)[i]);
         if (!missing)
             groups[grouped ? table.column(columns.group)[i] : 0.0].push_back(i);
     }
     std::size_t used = 0;
-    for (const auto& [key, rows] : groups) used += rows.size();
+    for (const auto& [key, rows] : groups)
+        used += rows.size();
     if (used < table.rows())
-        std::fprintf(stderr, "postprocess: powerlaw: skipped %zu of %zu rows (NA, or a zero-width interval)\n",
+        std::fprintf(stderr, "postprocess: powerlaw: skipped %zu of %zu rows with NA\n",
                      table.rows() - used, table.rows());
     if (groups.empty())
         throw IoError(table.source + ": no row with every column needed by powerlaw");
@@ -290,9 +291,9 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
             row.push_back(static_cast<long>(m.size()));
             for (int k = 0; k < 11; ++k)
                 row.push_back(Undefined{});
-            row.insert(row.end(), {std::string(to_string(fit.residuals)),
-                                   static_cast<long>(fit.weighted),
-                                   std::string(to_string(fit.status)), fit.message});
+            row.insert(row.end(),
+                       {std::string(to_string(fit.residuals)), static_cast<long>(fit.weighted),
+                        std::string(to_string(fit.status)), fit.message});
             out.rows.push_back(std::move(row));
             continue;
         }

@@ -5,6 +5,7 @@
 //
 //   bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] [--seed SEED]
 //              [--driver prescribed|stress]
+#include "sim/arrest_run.hpp"
 #include "sim/cell_driver.hpp"
 #include "sim/cell_dynamics.hpp"
 #include "sim/observables.hpp"
@@ -18,7 +19,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
-#include <numbers>
 #include <string>
 
 using namespace flowarrest::sim;
@@ -134,9 +134,9 @@ int main(int argc, char** argv) {
             CellDynamicsParams cp;
             const Mat3 sigma = sim.stress();
             cp.applied_stress = 0.5 * (sigma + sigma.transpose());
-            const double edge =
-                std::cbrt(static_cast<double>(o.n) * std::numbers::pi / 6.0 * 1.01 / 0.6);
-            cp.mass_w = static_cast<double>(o.n) * edge * edge;
+            RunConfig sizes; // W = N m l^2 exactly as simulate sets it (METHOD.md 4.4)
+            sizes.n = o.n;
+            cp.mass_w = ArrestRun::cell_mass(sizes);
             sim.set_driver(std::make_unique<ParrinelloRahman>(cp, sim.cell().h()));
         }
 

@@ -121,10 +121,14 @@ TEST_F(SimulateCli, RecordRunFileAndSeedReproducibility) {
     EXPECT_EQ(slurp(dir_ / "a.tsv"), slurp(dir_ / "b.tsv")); // bit-identical time series
     const Result c = run(kQuick + "--seed 5 --timeseries " + (dir_ / "c.tsv").string());
     EXPECT_NE(slurp(dir_ / "a.tsv"), slurp(dir_ / "c.tsv"));
-    // The same run on two threads gives the same bits.
-    const Result d = run(kQuick + "--seed 4 --threads 2 --timeseries " + (dir_ / "d.tsv").string());
-    ASSERT_EQ(d.code, 0);
-    EXPECT_EQ(slurp(dir_ / "a.tsv"), slurp(dir_ / "d.tsv"));
+    // The same run on one and two threads gives the same bits; 1200 spheres, above the size
+    // below which the loops stay on one thread (kMinParallelItems = 1024).
+    const std::string big = "--n 1200 --t-max 4 --mu-s 0.5 --seed 4 ";
+    const Result one = run(big + "--threads 1 --timeseries " + (dir_ / "one.tsv").string());
+    const Result two = run(big + "--threads 2 --timeseries " + (dir_ / "two.tsv").string());
+    ASSERT_EQ(one.code, 0);
+    ASSERT_EQ(two.code, 0);
+    EXPECT_EQ(slurp(dir_ / "one.tsv"), slurp(dir_ / "two.tsv"));
 }
 
 TEST_F(SimulateCli, SigtermWritesACheckpointAndResumeFinishesTheSameRun) {
