@@ -126,9 +126,11 @@ void Simulation::rebuild_list(bool force_reduction) {
         last_sort_step_ = step_;
     }
     update_real_positions(particles_, cell_);
-    const PairList old_pairs = neighbors_.pairs();
+    // The old list is only needed to carry the springs: a frictionless run does not copy it.
+    const bool carry = params_.contact.frictional();
+    const PairList old_pairs = carry ? neighbors_.pairs() : PairList{};
     neighbors_.build(particles_.s, particles_.radius, cell_);
-    if (params_.contact.frictional())
+    if (carry)
         springs_ = carry_springs(old_pairs, springs_, neighbors_.pairs(), new_to_old);
     ++rebuilds_;
 }

@@ -57,7 +57,7 @@ TEST(Conservation, EnergyDriftOfElasticGasIsBoundedOver1e5Steps) {
         worst = std::max(worst, std::abs(total_energy(sim) - e0) / e0);
     }
     std::printf("elastic gas, dt 0.02, 1e5 steps: max |E - E0| / E0 = %.3e\n", worst);
-    // Measured 1.6e-4 (~ (w0 dt)^2 / 8 with w0 = sqrt(k_n/m_eff) ~ 1.4, over ~2e4
+    // Measured 6.9e-5 (~ (w0 dt)^2 / 8 with w0 = sqrt(k_n/m_eff) ~ 1.4, over ~2e4
     // collisions); the bound is 10x the (w0 dt)^2 / 8 estimate.
     EXPECT_LT(worst, 1e-3);
 }
