@@ -193,15 +193,16 @@ int body(int argc, char** argv) {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, all), vm);
     if (vm.count("help")) {
-        std::cout
-            << "usage: simulate [--scene FILE] [options]\n"
-               "One run of the paper's protocol; prints one TSV record:\n  "
-            << kRecordColumns
-            << "\nt_c is the arrest time, or the end time of a censored run (arrested = 0).\n"
-               "Exit codes: 0 finished (arrested or censored), 2 bad input, 1 blown-up run or\n"
-               "I/O failure, 3 stopped by SIGINT/SIGTERM after writing a checkpoint.\n\n"
-            << general << "\n"
-            << model;
+        std::cout << "usage: simulate [--scene FILE] [options]\n"
+                     "One run of the paper's protocol; prints one TSV record:\n  "
+                  << kRecordColumns
+                  << "\nt_c is the arrest time, or the end time of a censored run (arrested = 0).\n"
+                     "Exit codes: 0 finished (arrested, censored at t_max, or censored early by a "
+                     "runaway\n"
+                     "flow, with a warning), 2 bad input, 1 blown-up run or\n"
+                     "I/O failure, 3 stopped by SIGINT/SIGTERM after writing a checkpoint.\n\n"
+                  << general << "\n"
+                  << model;
         return cli::kExitOk;
     }
     if (vm.count("version")) {
@@ -336,6 +337,12 @@ int body(int argc, char** argv) {
         return kExitInterrupted;
     }
     const sim::RunResult r = run.result();
+    if (r.runaway)
+        std::fprintf(stderr,
+                     "simulate: warning: runaway flow: at t = %.6g the cell became too thin to "
+                     "continue (fixed-reference PK2 control has no steady flow); recorded as "
+                     "censored at t_c = %.6g < t_max\n",
+                     r.t_end, r.t_end);
 
     if (!out_path.empty())
         sim::write_run_file(out_path, run, parameter_list(config), kVersion);

@@ -61,12 +61,13 @@ $(OUT)/fig5.png: $(OUT)/table.tsv $(ROOT)/repro/plots/fig5.gp
 	gnuplot -e "table='$(OUT)/table.tsv'; out='$(OUT)/fig5'" $(ROOT)/repro/plots/fig5.gp
 
 # Censored runs continue from their run file to T_EXTEND (simulate --resume --t-max), instead
-# of being rerun; then the tables and figures are remade. make extend T_EXTEND=4e4
+# of being rerun; then the tables and figures are remade. Runaway flows (censored before
+# t_max, t_c < t_max) cannot continue and are left. make extend T_EXTEND=4e4
 T_EXTEND ?= $(shell awk 'BEGIN {print 2 * $(T_MAX)}')
 JOBS ?= $(shell nproc)
 extend: $(RUNS)
 	@printf '%s\n' $(RUNS) | xargs -P $(JOBS) -I{} sh -c 'f={}; b=$${f%.tsv}; \
-	    if [ "$$(cut -f6 $$f)" = 0 ]; then \
+	    if awk -F"\t" "{ exit !(\$$6 == 0 && \$$7 >= \$$8) }" $$f; then \
 	        $(BIN)/simulate --resume $$b.h5 --t-max $(T_EXTEND) --timeseries $$b.series.tsv > $$f.tmp && mv $$f.tmp $$f; \
 	    fi'
 	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) SCALE=$(SCALE) all

@@ -31,6 +31,9 @@ std::vector<std::string> RunConfig::validate() const {
         problems.push_back(must_be("cell_damping", cell_damping, ">= 0"));
     if (!(std::isfinite(t_max) && t_max > 0.0))
         problems.push_back(must_be("t_max", t_max, "> 0"));
+    if (!(std::isfinite(runaway_width_factor) && runaway_width_factor > 2.0))
+        problems.push_back(must_be("runaway_width_factor", runaway_width_factor,
+                                   "> 2 (the neighbour list needs a width above twice its range)"));
     if (!(std::isfinite(hold_time) && hold_time >= 0.0))
         problems.push_back(must_be("hold_time", hold_time, ">= 0"));
     if (!(samples_per_decade > 0.0 && std::isfinite(samples_per_decade)))
@@ -89,11 +92,13 @@ ArrestRun::ArrestRun(const RunConfig& config, const RunCheckpoint& cp)
     mu_history_.assign(cp.mu_history.begin(), cp.mu_history.end());
     sample_index_ = cp.sample_index;
     finished_ = cp.finished;
+    runaway_ = cp.runaway;
     wall_seconds_ = cp.wall_seconds;
     mu_at_arrest_ = cp.mu_at_arrest;
     mu_window_used_ = cp.mu_window_used;
     // A censored run given a later t_max continues.
-    if (finished_ && !detector_.arrested() && sim_->time() < config_.t_max - 0.5 * config_.sim.dt)
+    if (finished_ && !detector_.arrested() && !runaway_ &&
+        sim_->time() < config_.t_max - 0.5 * config_.sim.dt)
         finished_ = false;
 }
 
@@ -107,6 +112,7 @@ RunCheckpoint ArrestRun::checkpoint() const {
     cp.mu_history.assign(mu_history_.begin(), mu_history_.end());
     cp.sample_index = sample_index_;
     cp.finished = finished_;
+    cp.runaway = runaway_;
     cp.wall_seconds = wall_seconds_;
     cp.mu_at_arrest = mu_at_arrest_;
     cp.mu_window_used = mu_window_used_;
@@ -187,7 +193,11 @@ bool ArrestRun::advance(const std::function<bool()>& pause, long pause_check_ste
             record_sample();
         const bool done_arrested = arrested && t >= *detector_.t_c() + config_.hold_time;
         const bool done_censored = t >= config_.t_max - 0.5 * config_.sim.dt;
-        if (done_arrested || done_censored) {
+        // Checked every step (three cross products): it must stop the run before the
+        // neighbour list can no longer be built.
+        runaway_ = !arrested && s.cell().perpendicular_widths().minCoeff() <
+                                    config_.runaway_width_factor * s.listing_range();
+        if (done_arrested || done_censored || runaway_) {
             if (samples_.back().t != t)
                 record_sample();
             finished_ = true;
@@ -203,6 +213,9 @@ void ArrestRun::extend(double t_max) {
     if (!(t_max > config_.t_max))
         throw ConfigError(must_be("t_max of the extension", t_max, "> the run's t_max"));
     config_.t_max = t_max;
+    if (runaway_)
+        throw ConfigError("cannot extend a run that ended as a runaway flow (its cell became "
+                          "too thin to continue)");
     if (!detector_.arrested())
         finished_ = false;
 }
@@ -213,6 +226,7 @@ RunResult ArrestRun::result() const {
     r.t_c = detector_.t_c().value_or(0.0);
     r.t_c_sustained = detector_.t_c_sustained().value_or(-1.0);
     r.t_end = sim_->time();
+    r.runaway = runaway_;
     r.t_max = config_.t_max;
     r.steps = sim_->step_count();
     const RunSample now = sample_now();

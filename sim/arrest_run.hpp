@@ -38,6 +38,11 @@ struct RunConfig {
     double sample_interval = 100.0;   // linear sampling, tau0
     double mu_window = 100.0;         // tau0: mu of a run = mean of mu over this window before t_c
     long mu_every = 10;               // steps between the mu samples of that window
+    // Under PK2 control with a fixed reference cell a flowing sample has no steady state: the
+    // cell elongates without bound (docs/simulate.md). The run ends, censored ("runaway"),
+    // when the cell's smallest perpendicular width falls below this multiple of the neighbour
+    // listing range (the list needs > 2; a step changes the width by far less than 10%).
+    double runaway_width_factor = 2.2;
     std::vector<std::string> validate() const;
 };
 
@@ -52,6 +57,7 @@ struct RunResult {
     double t_c = 0;            // arrest time (valid when arrested)
     double t_c_sustained = -1; // first t below threshold for sustain_time; -1 if not seen
     double t_end = 0;          // time reached
+    bool runaway = false;      // ended early, censored: the flowing cell became too thin
     double t_max = 0;
     long steps = 0;
     double mu = 0, phi = 0, Z = 0; // at arrest (mu: window mean) or at the end
@@ -69,6 +75,7 @@ struct RunCheckpoint {
     std::vector<std::pair<double, double>> mu_history;
     long sample_index = 0;
     bool finished = false;
+    bool runaway = false;
     double wall_seconds = 0, mu_at_arrest = 0, mu_window_used = 0;
 };
 
@@ -108,6 +115,7 @@ class ArrestRun {
     RunConfig config_;
     std::unique_ptr<Simulation> sim_;
     const ParrinelloRahman* driver_ = nullptr; // owned by sim_
+    bool runaway_ = false;
     ArrestDetector detector_;
     std::vector<RunSample> samples_;
     std::deque<std::pair<double, double>> mu_history_; // (t, mu) over the last mu_window

@@ -87,6 +87,8 @@ class Simulation {
     const Cell& cell() const { return cell_; }
     const SimulationParams& params() const { return params_; }
     const PairList& pairs() const { return neighbors_.pairs(); }
+    // Largest pair distance the neighbour list holds (max diameter + skin); 0 before a build.
+    double listing_range() const { return neighbors_.listing_range(); }
     const std::vector<TangentialSpring>& springs() const { return springs_; }
     const ForceSums& force_sums() const { return sums_; }
     const CellDriver& driver() const { return *driver_; }

@@ -316,6 +316,7 @@ void write_checkpoint(H5::H5File& file, const ArrestRun& run) {
     put(g, "mu_history", history.data(), cp.mu_history.size(), 2);
     put_l(g, "sample_index", cp.sample_index);
     put_l(g, "finished", cp.finished ? 1 : 0);
+    put_l(g, "runaway", cp.runaway ? 1 : 0);
     put_d(g, "wall_seconds", cp.wall_seconds);
     put_d(g, "mu_at_arrest", cp.mu_at_arrest);
     put_d(g, "mu_window_used", cp.mu_window_used);
@@ -395,6 +396,7 @@ void write_run_file(const std::string& path, const ArrestRun& run, const Paramet
             attr_double(res, "t_c", r.arrested ? r.t_c : r.t_end);
             attr_double(res, "t_c_sustained", r.t_c_sustained);
             attr_double(res, "t_end", r.t_end);
+            attr_string(res, "end", r.arrested ? "arrested" : r.runaway ? "runaway" : "t_max");
             attr_double(res, "t_max", r.t_max);
             attr_long(res, "steps", r.steps);
             attr_double(res, "mu", r.mu);
@@ -546,6 +548,7 @@ SavedRun read_checkpoint(const std::string& path) {
             cp.mu_history.emplace_back(history[k], history[k + 1]);
         cp.sample_index = get_l(g, "sample_index", path);
         cp.finished = get_l(g, "finished", path) != 0;
+        cp.runaway = get_l(g, "runaway", path) != 0;
         cp.wall_seconds = get_d(g, "wall_seconds", path);
         cp.mu_at_arrest = get_d(g, "mu_at_arrest", path);
         cp.mu_window_used = get_d(g, "mu_window_used", path);

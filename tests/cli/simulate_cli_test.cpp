@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -97,6 +98,41 @@ TEST_F(SimulateCli, BlownUpRunExitsOneNamingTheStep) {
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_EQ(lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("step "), std::string::npos) << r.err;
+}
+
+TEST_F(SimulateCli, RunawayFlowEndsCensoredWithAWarningAndCannotBeExtended) {
+    // Far above mu_c (tau_a = 0.4 p_a, measured mu ~ 0.78) under the fixed reference cell the
+    // 200-sphere cell elongates without bound; measured: runaway at t = 2113 (~2 s). Expected:
+    // exit 0, a censored record with t_c < t_max, one warning line, end = "runaway" in the
+    // run file, and --resume with a later t_max changes nothing.
+    const fs::path h5 = dir_ / "runaway.h5";
+    const Result r = run("--n 200 --mu-s 1 --tau 4e-5 --t-max 1e4 --out " + h5.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("runaway flow"), std::string::npos) << r.err;
+    std::istringstream fields(r.out);
+    std::vector<std::string> f;
+    for (std::string x; std::getline(fields, x, '\t');)
+        f.push_back(x);
+    ASSERT_EQ(f.size(), 13u) << r.out;
+    EXPECT_EQ(f[5], "0");                        // not arrested
+    EXPECT_LT(std::stod(f[6]), std::stod(f[7])); // censored before t_max
+    const auto record = flowarrest::sim::read_run_record(h5.string());
+    EXPECT_FALSE(record.arrested);
+    EXPECT_LT(record.t_c, 1e4);
+    const Result again = run("--resume " + h5.string() + " --t-max 2e4");
+    EXPECT_EQ(again.code, 0) << again.err;
+    // Not integrated on: the same t_c, mu and step count (t_max is the new one).
+    std::istringstream again_fields(again.out);
+    std::vector<std::string> g;
+    for (std::string x; std::getline(again_fields, x, '\t');)
+        g.push_back(x);
+    ASSERT_EQ(g.size(), 13u) << again.out;
+    EXPECT_EQ(g[5], "0");
+    EXPECT_EQ(g[6], f[6]);
+    EXPECT_EQ(g[8], f[8]);
+    EXPECT_EQ(g[11], f[11]);
+    EXPECT_NE(again.err.find("runaway flow"), std::string::npos) << again.err;
 }
 
 TEST_F(SimulateCli, RecordRunFileAndSeedReproducibility) {
