@@ -1,24 +1,34 @@
 # The paper's pipeline: simulate -> postprocess -> tabulate -> gnuplot.
 #   make -C repro SCALE=smoke|laptop|paper [-j N]
-# One target per run (make -j parallelises; an interrupted make resumes; a changed scale file
-# reruns what it defines). Outputs in repro/out/$(SCALE)/.
+# One target per run (make -j parallelises; an interrupted make resumes; a changed scene, N,
+# t_max or mu_s reruns the runs it affects, new stresses or seeds only add runs). Outputs in repro/out/$(SCALE)/.
 SCALE ?= smoke
 ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))/..)
 BIN ?= $(ROOT)/build/bin
 include $(ROOT)/repro/scales/$(SCALE).mk
 OUT := $(ROOT)/repro/out/$(SCALE)
-SCALE_FILE := $(ROOT)/repro/scales/$(SCALE).mk
 
 # run files: $(OUT)/runs/<friction>/<tau>/<seed>.tsv
 RUNS := $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(foreach s,$(SEEDS),$(OUT)/runs/$(f)/$(t)/$(s).tsv)))
 RECORD_HEADER := mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s
 
-.PHONY: all runs extend clean
+.PHONY: all runs extend clean FORCE
 all: $(OUT)/table.tsv $(OUT)/table.md $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
 runs: $(RUNS)
 
+# A run depends on its scene file and on a stamp holding the parameters it is run with
+# (N, t_max, mu_s): the stamp is rewritten only when they change, so editing the scale file
+# (adding stresses or seeds, say) reruns only the runs whose parameters changed.
+define STAMP_RULE
+$(OUT)/runs/$(1)/parameters: FORCE
+	@mkdir -p $$(@D)
+	@printf 'n=%s t_max=%s mu_s=%s\n' '$(N)' '$(T_MAX)' '$(MU_S_$(1))' > $$@.new
+	@if cmp -s $$@.new $$@; then rm $$@.new; else mv $$@.new $$@; fi
+endef
+$(foreach f,$(FRICTIONS),$(eval $(call STAMP_RULE,$(f))))
+
 define RUN_RULE
-$(OUT)/runs/$(1)/$(2)/%.tsv: $(SCALE_FILE) $(SCENE)
+$(OUT)/runs/$(1)/$(2)/%.tsv: $(OUT)/runs/$(1)/parameters $(SCENE)
 	@mkdir -p $$(@D)
 	$(BIN)/simulate --scene $(SCENE) --n $(N) --mu-s $(MU_S_$(1)) --tau $(2) --seed $$* \
 	    --t-max $(T_MAX) --out $$(@:.tsv=.h5) --timeseries $$(@:.tsv=.series.tsv) > $$@.tmp
@@ -26,7 +36,13 @@ $(OUT)/runs/$(1)/$(2)/%.tsv: $(SCALE_FILE) $(SCENE)
 endef
 $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(eval $(call RUN_RULE,$(f),$(t)))))
 
-$(OUT)/runs.tsv: $(RUNS)
+# The list of runs, rewritten only when it changes, so that dropping a stress remakes runs.tsv.
+$(OUT)/run_list: FORCE
+	@mkdir -p $(@D)
+	@printf '%s\n' $(RUNS) > $@.new
+	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
+
+$(OUT)/runs.tsv: $(RUNS) $(OUT)/run_list
 	printf '$(RECORD_HEADER)\n' > $@.tmp
 	cat $(RUNS) >> $@.tmp
 	mv $@.tmp $@
@@ -74,3 +90,5 @@ extend: $(RUNS)
 
 clean:
 	rm -rf $(OUT)
+
+FORCE:

@@ -1,16 +1,18 @@
-# SCALE=laptop: about 1.5 hours on 2 cores. N = 1000 (data/scenes/laptop.ini: METHOD's cell,
-# arrest threshold 1e-7), three frictions from 1e-3 to 1, five stresses each below the PRL's
-# mu_c (mu ~ 2.4 tau_a/p_a with the dilute reference cell, measured), 12 seeds.
+# SCALE=laptop: about 2 hours on 2 cores. N = 1000 (data/scenes/laptop.ini: METHOD's cell,
+# arrest threshold 1e-7), three frictions from 1e-3 to 1, 12 seeds, stresses chosen from a first
+# pass at mu_s = 1 (arrested mu ~ 2.6-2.8 tau_a/p_a with the dilute reference cell; at
+# tau_a = 1.1e-5 4 of 12 arrested at mu = 0.28-0.33, at 1.25e-5 all ran away, so mu_c ~ 0.34)
+# and the PRL's mu_c at the other frictions. The largest stress per friction may flow.
 N := 1000
 SCENE := $(ROOT)/data/scenes/laptop.ini
 T_MAX := 2e4
 SEEDS := $(shell seq 1 12)
-FRICTIONS := high mid low
+FRICTIONS := high low mid
 MU_S_low := 0.001
 MU_S_mid := 0.065
 MU_S_high := 1
-TAUS_low := 2e-6 3e-6 3.8e-6 4.3e-6 4.7e-6
-TAUS_mid := 6e-6 8e-6 9e-6 9.6e-6 1.02e-5
-TAUS_high := 8e-6 1.1e-5 1.25e-5 1.33e-5 1.4e-5
+TAUS_low := 1.5e-6 2.5e-6 3.2e-6 3.7e-6 4.1e-6
+TAUS_mid := 4e-6 6e-6 7.5e-6 8.5e-6 9.2e-6
+TAUS_high := 5e-6 8e-6 9.5e-6 1.03e-5 1.1e-5 1.25e-5
 FIG2_FRICTION := high
 RESAMPLES := 100000

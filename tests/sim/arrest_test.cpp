@@ -1,4 +1,5 @@
 #include "sim/arrest.hpp"
+#include "sim/arrest_run.hpp"
 
 #include <gtest/gtest.h>
 
@@ -55,4 +56,15 @@ TEST(ArrestDetector, ValidateNamesParameters) {
     ArrestParams p;
     p.gamma_dot_min = 0.0;
     EXPECT_NE(p.validate().at(0).find("gamma_dot_min"), std::string::npos);
+}
+
+TEST(RunConfig, RunawayWidthFactorMustLeaveRoomForTheNeighbourList) {
+    // The list needs a width above twice its range, so a factor <= 2 could never stop a run
+    // before the list fails; 2.2 (the default) is accepted.
+    RunConfig c;
+    EXPECT_TRUE(c.validate().empty());
+    c.runaway_width_factor = 2.0;
+    const auto problems = c.validate();
+    ASSERT_EQ(problems.size(), 1u);
+    EXPECT_NE(problems[0].find("runaway_width_factor"), std::string::npos);
 }
