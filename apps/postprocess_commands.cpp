@@ -51,8 +51,9 @@ Sample extract_sample(const analysis::Table& table, const SampleColumns& columns
             arrested = f == 1.0;
         }
         double v = t[i];
-        // A still-flowing run of simulate is censored at its t_max.
-        if (!arrested && has_t_max_column)
+        // A censored run is censored at the time it reached (simulate's t_c column: t_max,
+        // or earlier for a runaway flow); without a usable time, at its t_max.
+        if (!arrested && has_t_max_column && !(v > 0.0 && v <= table.column("t_max")[i]))
             v = table.column("t_max")[i];
         if (columns.t_max && v >= *columns.t_max) {
             v = *columns.t_max;
@@ -189,23 +190,34 @@ OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
     OutputTable out;
     out.columns = {"mu_s",     "tau_a", "mu",      "n",       "n_arrested", "m",
                    "s",        "tbar",  "tbar_lo", "tbar_hi", "delta",      "delta_lo",
-                   "delta_hi", "phi",   "phi_sd",  "status"};
+                   "delta_hi", "phi",   "phi_sd",  "status",  "mu_all"};
     analysis::BootstrapOptions options;
     options.resamples = settings.resamples;
     options.seed = settings.seed;
     options.confidence = settings.confidence;
     for (const auto& [key, g] : groups) {
-        double mu_mean = 0.0;
-        for (double v : g.mu)
-            mu_mean += v;
-        mu_mean /= static_cast<double>(g.mu.size());
+        // The group's mu is that of its arrested states (the PRL's Fig. 3 values): a run
+        // still flowing at its end has a mu that keeps changing (runaway flow under PK2
+        // control) and says where the group is not. mu_all averages every run.
+        double mu_all = 0.0, mu_arrested = 0.0;
         std::vector<double> arrested_t;
-        for (std::size_t i = 0; i < g.t.size(); ++i)
-            if (g.arrested[i])
+        for (std::size_t i = 0; i < g.t.size(); ++i) {
+            mu_all += g.mu[i];
+            if (g.arrested[i]) {
                 arrested_t.push_back(g.t[i]);
+                mu_arrested += g.mu[i];
+            }
+        }
+        mu_all /= static_cast<double>(g.mu.size());
         const auto fit = analysis::fit_lognormal_censored(g.t, g.arrested);
-        std::vector<Field> row{key.first, key.second, mu_mean, static_cast<long>(g.t.size()),
-                               static_cast<long>(arrested_t.size())};
+        const double mu_mean =
+            arrested_t.empty() ? 0.0 : mu_arrested / static_cast<double>(arrested_t.size());
+        std::vector<Field> row;
+        row.push_back(key.first);
+        row.push_back(key.second);
+        row.push_back(number_or_undefined(!arrested_t.empty(), mu_mean));
+        row.push_back(static_cast<long>(g.t.size()));
+        row.push_back(static_cast<long>(arrested_t.size()));
         row.push_back(number_or_undefined(fit.ok(), fit.m));
         row.push_back(number_or_undefined(fit.ok(), fit.s));
         std::string status = fit.ok() ? "ok" : std::string("lognormal ") + to_string(fit.status);
@@ -233,6 +245,7 @@ OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
             status = "no arrests";
         }
         row.push_back(status);
+        row.push_back(mu_all);
         out.rows.push_back(std::move(row));
     }
     return out;

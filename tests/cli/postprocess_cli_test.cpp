@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -134,6 +135,67 @@ TEST_F(PostprocessCli, OutputReadsBackExactlyAndRecordsTheVersion) {
     std::getline(fields, m, '\t');
     const double expected = (std::log(1.5) + std::log(2.25) + std::log(100.0)) / 3.0;
     EXPECT_EQ(std::stod(m), expected);
+}
+
+TEST_F(PostprocessCli, EnsembleMuIsTheArrestedStatesMean) {
+    // Two arrested runs (mu 0.30, 0.32) and one flowing run (mu 0.60): the group's mu is
+    // 0.31, mu_all 0.40666...; a group without arrests has mu NA. Exact to print precision.
+    const std::string header =
+        "mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s\n";
+    const fs::path in =
+        file("runs.tsv", header + "1\t1e-5\t1e-4\t10\t1\t1\t100\t1000\t0.30\t0.59\t4\t1\t1\n"
+                                  "1\t1e-5\t1e-4\t10\t2\t1\t300\t1000\t0.32\t0.59\t4\t1\t1\n"
+                                  "1\t1e-5\t1e-4\t10\t3\t0\t700\t1000\t0.60\t0.50\t1\t1\t1\n"
+                                  "1\t2e-5\t1e-4\t10\t1\t0\t1000\t1000\t0.70\t0.50\t1\t1\t1\n");
+    const CommandResult e = run("ensemble --resamples 200 " + in.string());
+    ASSERT_EQ(e.code, 0) << e.err;
+    std::istringstream lines(e.out);
+    std::string line, names;
+    std::getline(lines, line); // comment
+    std::getline(lines, names);
+    std::vector<std::vector<std::string>> rows;
+    while (std::getline(lines, line)) {
+        std::istringstream f(line);
+        rows.emplace_back();
+        for (std::string x; std::getline(f, x, '\t');)
+            rows.back().push_back(x);
+    }
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(names.substr(0, names.find('\t', names.find('\t') + 1) + 3), "mu_s\ttau_a\tmu");
+    EXPECT_NEAR(std::stod(rows[0][2]), 0.31, 1e-12);
+    EXPECT_NEAR(std::stod(rows[0][16]), (0.30 + 0.32 + 0.60) / 3.0, 1e-12);
+    EXPECT_EQ(rows[1][2], "NA");
+    EXPECT_NEAR(std::stod(rows[1][16]), 0.70, 1e-12);
+}
+
+TEST_F(PostprocessCli, ARunawayRunIsCensoredAtTheTimeItReached) {
+    // Arrests at 100 and 200, and a run censored early at t_c = 50 < t_max = 1000 (a runaway
+    // flow). Kaplan-Meier: at t = 100 two runs are at risk, so C drops to 1/2 (it would be
+    // 2/3 were the run censored at t_max).
+    const std::string header =
+        "mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s\n";
+    const fs::path in =
+        file("runs.tsv", header + "1\t1e-5\t1e-4\t10\t1\t1\t100\t1000\t0.3\t0.59\t4\t1\t1\n"
+                                  "1\t1e-5\t1e-4\t10\t2\t0\t50\t1000\t0.6\t0.50\t1\t1\t1\n"
+                                  "1\t1e-5\t1e-4\t10\t3\t1\t200\t1000\t0.3\t0.59\t4\t1\t1\n");
+    const CommandResult r = run("survival " + in.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::istringstream lines(r.out);
+    std::string line;
+    bool seen = false;
+    while (std::getline(lines, line)) {
+        if (line.rfind("100\t", 0) != 0)
+            continue;
+        std::istringstream f(line);
+        std::vector<std::string> v;
+        for (std::string x; std::getline(f, x, '\t');)
+            v.push_back(x);
+        ASSERT_GE(v.size(), 4u) << line;
+        EXPECT_EQ(v[1], "2") << line; // at risk
+        EXPECT_NEAR(std::stod(v[3]), 0.5, 1e-12) << line;
+        seen = true;
+    }
+    EXPECT_TRUE(seen) << r.out;
 }
 
 TEST_F(PostprocessCli, EnsemblePipesIntoPowerlaw) {
