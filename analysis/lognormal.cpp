@@ -2,6 +2,8 @@
 
 #include "analysis/gsl_support.hpp"
 
+#include <gsl/gsl_cdf.h>
+
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -203,6 +205,24 @@ LognormalFit fit_lognormal_censored(std::span<const double> t,
     fit.status = FitStatus::ok;
     fit.message = "Newton, censored likelihood";
     return fit;
+}
+
+MeanInterval lognormal_mean_interval(const LognormalFit& fit, double confidence) {
+    MeanInterval r;
+    if (!fit.ok() || !(confidence > 0.0 && confidence < 1.0))
+        return r;
+    const double log_mean = fit.m + 0.5 * fit.s * fit.s;
+    const double var =
+        fit.se_m * fit.se_m + fit.s * fit.s * fit.se_s * fit.se_s + 2.0 * fit.s * fit.cov_ms;
+    if (!(std::isfinite(var) && var >= 0.0))
+        return r;
+    const double z = gsl_cdf_ugaussian_Pinv(0.5 * (1.0 + confidence));
+    const double half = z * std::sqrt(var);
+    r.estimate = std::exp(log_mean);
+    r.low = std::exp(log_mean - half);
+    r.high = std::exp(log_mean + half);
+    r.ok = std::isfinite(r.estimate) && std::isfinite(r.high);
+    return r;
 }
 
 } // namespace flowarrest::analysis

@@ -43,6 +43,16 @@ LognormalFit fit_lognormal_censored(std::span<const double> t,
 double lognormal_log_likelihood(std::span<const double> t, std::span<const std::uint8_t> arrested,
                                 double m, double s);
 
+// Confidence interval of the fitted law's mean e^(m + s^2/2): Wald on the log scale,
+// ln mean +- z se with se^2 = var_m + s^2 var_s + 2 s cov_ms (delta method), so the limits are
+// positive and skewed like the mean's sampling distribution. Unlike the mean of the arrested
+// runs it accounts for the censored ones. Undefined (ok = false) when the fit failed.
+struct MeanInterval {
+    double estimate = 0, low = 0, high = 0;
+    bool ok = false;
+};
+MeanInterval lognormal_mean_interval(const LognormalFit& fit, double confidence = 0.95);
+
 // Checks shared by the fits: every t finite and > 0, flags the same length as t (or empty).
 // Returns an empty string when the sample is usable, otherwise a sentence naming the entry.
 std::string check_sample(std::span<const double> t, std::span<const std::uint8_t> arrested);

@@ -188,9 +188,9 @@ OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
         }
     }
     OutputTable out;
-    out.columns = {"mu_s",     "tau_a", "mu",      "n",       "n_arrested", "m",
-                   "s",        "tbar",  "tbar_lo", "tbar_hi", "delta",      "delta_lo",
-                   "delta_hi", "phi",   "phi_sd",  "status",  "mu_all"};
+    out.columns = {"mu_s",   "tau_a",   "mu",      "n",       "n_arrested", "m",         "s",
+                   "tbar",   "tbar_lo", "tbar_hi", "delta",   "delta_lo",   "delta_hi",  "phi",
+                   "phi_sd", "status",  "mu_all",  "ln_mean", "ln_mean_lo", "ln_mean_hi"};
     analysis::BootstrapOptions options;
     options.resamples = settings.resamples;
     options.seed = settings.seed;
@@ -246,6 +246,12 @@ OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
         }
         row.push_back(status);
         row.push_back(mu_all);
+        // The censored log-normal's mean: powerlaw --tbar-column ln_mean fits it instead of
+        // the arrested-only tbar, which censoring biases low near mu_c.
+        const auto ln_mean = analysis::lognormal_mean_interval(fit, settings.confidence);
+        row.push_back(number_or_undefined(ln_mean.ok, ln_mean.estimate));
+        row.push_back(number_or_undefined(ln_mean.ok, ln_mean.low));
+        row.push_back(number_or_undefined(ln_mean.ok, ln_mean.high));
         out.rows.push_back(std::move(row));
     }
     return out;

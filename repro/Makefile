@@ -13,7 +13,7 @@ RUNS := $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(foreach s,$(SEEDS),$
 RECORD_HEADER := mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s
 
 .PHONY: all runs extend clean FORCE
-all: $(OUT)/table.tsv $(OUT)/table.md $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
+all: $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
 runs: $(RUNS)
 
 # A run depends on its scene file and on a stamp holding the parameters it is run with
@@ -54,6 +54,15 @@ $(OUT)/powerlaw.tsv: $(OUT)/ensemble.tsv
 	$(BIN)/postprocess powerlaw --out $@ $<
 
 $(OUT)/table.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
+	$(BIN)/tabulate --out $@ $^
+
+# The same fit of the censored log-normal's mean (ensemble's ln_mean), which unlike the PRL's
+# mean of the arrested runs accounts for the censored ones (docs/statistics.md).
+$(OUT)/powerlaw_lognormal.tsv: $(OUT)/ensemble.tsv
+	$(BIN)/postprocess powerlaw --tbar-column ln_mean --lo-column ln_mean_lo \
+	    --hi-column ln_mean_hi --out $@ $<
+
+$(OUT)/table_lognormal.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_lognormal.tsv
 	$(BIN)/tabulate --out $@ $^
 
 $(OUT)/table.md: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv

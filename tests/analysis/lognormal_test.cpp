@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -107,6 +108,44 @@ TEST(Lognormal, StandardErrorsCoverTheTruthAtTheNominalRate) {
     EXPECT_LT(covered_m, 0.99 * trials);
     EXPECT_GT(covered_s, 0.90 * trials);
     EXPECT_LT(covered_s, 0.99 * trials);
+}
+
+TEST(Lognormal, MeanIntervalIsTheFittedMeanAndCoversTheTruth) {
+    // Uncensored: the estimate is e^(m + s^2/2) of the closed-form fit, exactly.
+    const std::vector<double> t0{3.0, 5.0, 8.0, 13.0, 21.0};
+    const LognormalFit f0 = fit_lognormal_censored(t0);
+    const MeanInterval i0 = lognormal_mean_interval(f0);
+    ASSERT_TRUE(i0.ok);
+    EXPECT_NEAR(i0.estimate, std::exp(f0.m + 0.5 * f0.s * f0.s), kClosedFormTol * i0.estimate);
+    EXPECT_LT(i0.low, i0.estimate);
+    EXPECT_GT(i0.high, i0.estimate);
+    // Coverage with censoring: 400 samples of n = 50 from LN(2, 0.7), t_max = 12 (~15%
+    // censored); true mean e^(2 + 0.245). A Wald interval is approximate at this n, so the
+    // band is wider than the binomial spread (1.1%): [0.88, 0.99].
+    std::mt19937_64 rng(12);
+    std::lognormal_distribution<double> dist(2.0, 0.7);
+    const double true_mean = std::exp(2.0 + 0.5 * 0.49);
+    int covered = 0;
+    const int trials = 400;
+    for (int k = 0; k < trials; ++k) {
+        std::vector<double> t(50);
+        std::vector<std::uint8_t> a(50);
+        for (std::size_t i = 0; i < t.size(); ++i) {
+            const double v = dist(rng);
+            a[i] = v < 12.0;
+            t[i] = a[i] ? v : 12.0;
+        }
+        const MeanInterval iv = lognormal_mean_interval(fit_lognormal_censored(t, a));
+        ASSERT_TRUE(iv.ok);
+        covered += iv.low < true_mean && true_mean < iv.high;
+    }
+    std::printf("log-normal mean interval coverage: %.3f\n", covered / double(trials));
+    EXPECT_GT(covered, 0.88 * trials);
+    EXPECT_LT(covered, 0.99 * trials);
+    // A failed fit (every run censored) gives no interval.
+    const std::vector<double> tc{5.0, 5.0};
+    const std::vector<std::uint8_t> none{0, 0};
+    EXPECT_FALSE(lognormal_mean_interval(fit_lognormal_censored(tc, none)).ok);
 }
 
 TEST(Lognormal, ExtremesGiveAnAnswerOrAClearStatusNeverNaN) {
