@@ -13,7 +13,7 @@ RUNS := $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(foreach s,$(SEEDS),$
 RECORD_HEADER := mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s
 
 .PHONY: all runs extend clean FORCE
-all: $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
+all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
 runs: $(RUNS)
 
 # A run depends on its scene file and on a stamp holding the parameters it is run with
@@ -45,6 +45,11 @@ $(OUT)/run_list: FORCE
 $(OUT)/runs.tsv: $(RUNS) $(OUT)/run_list
 	printf '$(RECORD_HEADER)\n' > $@.tmp
 	cat $(RUNS) >> $@.tmp
+	mv $@.tmp $@
+
+# Outcome per group: arrested, censored at t_max, runaway; mu and phi of the arrested runs.
+$(OUT)/groups.tsv: $(OUT)/runs.tsv $(ROOT)/repro/summarize_runs.sh
+	bash $(ROOT)/repro/summarize_runs.sh $< > $@.tmp
 	mv $@.tmp $@
 
 $(OUT)/ensemble.tsv: $(OUT)/runs.tsv
