@@ -72,9 +72,11 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
                                   po::value<double>(&c.arrest.gamma_dot_min)->default_value(1e-9),
                                   "arrest threshold (paper 1e-9)")(
         "hold-time", po::value<double>(&c.hold_time)->default_value(0.0),
-        "keep running this long after t_c")("sampling",
-                                            po::value<std::string>()->default_value("log"),
-                                            "time series grid: log or linear")(
+        "keep running this long after t_c")(
+        "runaway-stretch", po::value<double>(&c.runaway_stretch)->default_value(8.0),
+        "end a flowing run, censored, once the cell's largest/smallest singular value "
+        "ratio exceeds this")("sampling", po::value<std::string>()->default_value("log"),
+                              "time series grid: log or linear")(
         "samples-per-decade", po::value<double>(&c.samples_per_decade)->default_value(20.0),
         "log sampling")(
         "sample-interval", po::value<double>(&c.sample_interval)->default_value(100.0),
@@ -131,6 +133,8 @@ sim::ParameterList parameter_list(const sim::RunConfig& c) {
             {"reference_reset_interval", std::to_string(c.reference_reset_interval)},
             {"t_max", f(c.t_max)},
             {"hold_time", f(c.hold_time)},
+            {"runaway_width_factor", f(c.runaway_width_factor)},
+            {"runaway_stretch", f(c.runaway_stretch)},
             {"gamma_dot_min", f(c.arrest.gamma_dot_min)},
             {"mobile_gamma_dot", f(c.arrest.mobile_gamma_dot)},
             {"mobile_phi", f(c.arrest.mobile_phi)},
@@ -339,9 +343,9 @@ int body(int argc, char** argv) {
     const sim::RunResult r = run.result();
     if (r.runaway)
         std::fprintf(stderr,
-                     "simulate: warning: runaway flow: at t = %.6g the cell became too thin to "
-                     "continue (fixed-reference PK2 control has no steady flow); recorded as "
-                     "censored at t_c = %.6g < t_max\n",
+                     "simulate: warning: runaway flow: at t = %.6g the cell became too thin or too "
+                     "stretched (--runaway-stretch) to continue (fixed-reference PK2 control has "
+                     "no steady flow); recorded as censored at t_c = %.6g < t_max\n",
                      r.t_end, r.t_end);
 
     if (!out_path.empty())

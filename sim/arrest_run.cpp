@@ -5,9 +5,11 @@
 #include "sim/observables.hpp"
 #include "sim/preparation.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <omp.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -34,6 +36,8 @@ std::vector<std::string> RunConfig::validate() const {
     if (!(std::isfinite(runaway_width_factor) && runaway_width_factor > 2.0))
         problems.push_back(must_be("runaway_width_factor", runaway_width_factor,
                                    "> 2 (the neighbour list needs a width above twice its range)"));
+    if (!(std::isfinite(runaway_stretch) && runaway_stretch > 1.0))
+        problems.push_back(must_be("runaway_stretch", runaway_stretch, "> 1"));
     if (!(std::isfinite(hold_time) && hold_time >= 0.0))
         problems.push_back(must_be("hold_time", hold_time, ">= 0"));
     if (!(samples_per_decade > 0.0 && std::isfinite(samples_per_decade)))
@@ -165,6 +169,17 @@ double ArrestRun::next_sample_time() const {
     return std::pow(10.0, static_cast<double>(sample_index_ - 1) / config_.samples_per_decade);
 }
 
+namespace {
+// Ratio of the largest to the smallest singular value of h: 1 for a cube, large for a needle
+// or a sheet. From the eigenvalues of h^T h (closed form for 3 x 3, no iteration).
+double cell_stretch(const Mat3& h) {
+    Eigen::SelfAdjointEigenSolver<Mat3> eig;
+    eig.computeDirect(h.transpose() * h, Eigen::EigenvaluesOnly);
+    const auto& ev = eig.eigenvalues(); // ascending
+    return ev[0] > 0.0 ? std::sqrt(ev[2] / ev[0]) : std::numeric_limits<double>::infinity();
+}
+} // namespace
+
 bool ArrestRun::advance(const std::function<bool()>& pause, long pause_check_steps) {
     const double start = omp_get_wtime();
     Simulation& s = *sim_;
@@ -195,8 +210,9 @@ bool ArrestRun::advance(const std::function<bool()>& pause, long pause_check_ste
         const bool done_censored = t >= config_.t_max - 0.5 * config_.sim.dt;
         // Checked every step (three cross products): it must stop the run before the
         // neighbour list can no longer be built.
-        runaway_ = !arrested && s.cell().perpendicular_widths().minCoeff() <
-                                    config_.runaway_width_factor * s.listing_range();
+        runaway_ = !arrested && (s.cell().perpendicular_widths().minCoeff() <
+                                     config_.runaway_width_factor * s.listing_range() ||
+                                 cell_stretch(s.cell().h()) > config_.runaway_stretch);
         if (done_arrested || done_censored || runaway_) {
             if (samples_.back().t != t)
                 record_sample();

@@ -43,6 +43,10 @@ struct RunConfig {
     // when the cell's smallest perpendicular width falls below this multiple of the neighbour
     // listing range (the list needs > 2; a step changes the width by far less than 10%).
     double runaway_width_factor = 2.2;
+    // ...or when the cell's shape is stretched beyond this ratio of the largest to smallest
+    // singular value of h (a cube is 1). Arrested states of the laptop runs reached at most
+    // 4.3; runaway flows 9-72, and past ~25 the cell can blow up within 50 tau0 (N = 1000).
+    double runaway_stretch = 8.0;
     std::vector<std::string> validate() const;
 };
 

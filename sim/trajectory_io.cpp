@@ -202,6 +202,8 @@ void write_config(H5::Group& g, const RunConfig& c) {
     put_l(g, "reference_reset_interval", c.reference_reset_interval);
     put_d(g, "t_max", c.t_max);
     put_d(g, "hold_time", c.hold_time);
+    put_d(g, "runaway_width_factor", c.runaway_width_factor);
+    put_d(g, "runaway_stretch", c.runaway_stretch);
     put_d(g, "gamma_dot_min", c.arrest.gamma_dot_min);
     put_d(g, "mobile_gamma_dot", c.arrest.mobile_gamma_dot);
     put_d(g, "mobile_phi", c.arrest.mobile_phi);
@@ -244,6 +246,11 @@ RunConfig read_config(const H5::Group& g, const std::string& path) {
     c.reference_reset_interval = get_l(g, "reference_reset_interval", path);
     c.t_max = get_d(g, "t_max", path);
     c.hold_time = get_d(g, "hold_time", path);
+    // Absent from run files written before the runaway criteria existed: their defaults.
+    if (g.nameExists("runaway_width_factor"))
+        c.runaway_width_factor = get_d(g, "runaway_width_factor", path);
+    if (g.nameExists("runaway_stretch"))
+        c.runaway_stretch = get_d(g, "runaway_stretch", path);
     c.arrest.gamma_dot_min = get_d(g, "gamma_dot_min", path);
     c.arrest.mobile_gamma_dot = get_d(g, "mobile_gamma_dot", path);
     c.arrest.mobile_phi = get_d(g, "mobile_phi", path);

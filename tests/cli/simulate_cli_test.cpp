@@ -135,6 +135,25 @@ TEST_F(SimulateCli, RunawayFlowEndsCensoredWithAWarningAndCannotBeExtended) {
     EXPECT_NE(again.err.find("runaway flow"), std::string::npos) << again.err;
 }
 
+TEST_F(SimulateCli, StretchedCellEndsTheRunAndTheLimitIsValidated) {
+    // Sheared from the dilute cube, the cell's singular-value ratio passes 1.2 early (measured:
+    // at t = 276), while with the default limit 8 the same run reaches t_max = 3000; so with
+    // --runaway-stretch 1.2 the run ends early as a runaway. A limit <= 1 is bad input.
+    const Result r = run("--n 200 --mu-s 1 --tau 2e-5 --t-max 3000 --runaway-stretch 1.2");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("runaway flow"), std::string::npos) << r.err;
+    std::istringstream fields(r.out);
+    std::vector<std::string> f;
+    for (std::string x; std::getline(fields, x, '\t');)
+        f.push_back(x);
+    ASSERT_EQ(f.size(), 13u) << r.out;
+    EXPECT_EQ(f[5], "0");
+    EXPECT_LT(std::stod(f[6]), 3000.0);
+    const Result bad = run("--n 200 --runaway-stretch 1");
+    EXPECT_EQ(bad.code, 2) << bad.err;
+    EXPECT_NE(bad.err.find("runaway_stretch"), std::string::npos) << bad.err;
+}
+
 TEST_F(SimulateCli, RecordRunFileAndSeedReproducibility) {
     const fs::path h5 = dir_ / "run.h5";
     const Result a = run(kQuick + "--seed 4 --header --out " + h5.string() + " --timeseries " +
