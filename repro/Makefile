@@ -9,7 +9,8 @@ include $(ROOT)/repro/scales/$(SCALE).mk
 OUT := $(ROOT)/repro/out/$(SCALE)
 
 # run files: $(OUT)/runs/<friction>/<tau>/<seed>.tsv
-RUNS := $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(foreach s,$(SEEDS),$(OUT)/runs/$(f)/$(t)/$(s).tsv)))
+# SEEDS_<friction>, when set, replaces SEEDS for that friction.
+RUNS := $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(foreach s,$(or $(SEEDS_$(f)),$(SEEDS)),$(OUT)/runs/$(f)/$(t)/$(s).tsv)))
 RECORD_HEADER := mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s
 
 .PHONY: all runs extend clean FORCE
