@@ -47,11 +47,13 @@ add_executable(postprocess_cli_test cli/postprocess_cli_test.cpp)
 target_link_libraries(postprocess_cli_test PRIVATE GTest::gtest GTest::gtest_main flowarrest_warnings)
 target_compile_definitions(postprocess_cli_test PRIVATE POSTPROCESS_BIN="$<TARGET_FILE:postprocess>"
     TABULATE_BIN="$<TARGET_FILE:tabulate>")
+target_include_directories(postprocess_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(postprocess_cli_test postprocess tabulate)
 gtest_discover_tests(postprocess_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(simulate_cli_test cli/simulate_cli_test.cpp)
 target_link_libraries(simulate_cli_test PRIVATE flowarrest::sim GTest::gtest GTest::gtest_main flowarrest_warnings)
 target_compile_definitions(simulate_cli_test PRIVATE SIMULATE_BIN="$<TARGET_FILE:simulate>")
+target_include_directories(simulate_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(simulate_cli_test simulate)
 gtest_discover_tests(simulate_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

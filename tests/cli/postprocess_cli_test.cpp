@@ -1,5 +1,7 @@
 // postprocess as a user runs it: exit codes, one-line errors, no partial output, the
 // ensemble | powerlaw pipe.
+#include "support/tsv.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +15,8 @@
 #include <vector>
 
 namespace {
+
+using flowarrest::testing::tab_fields;
 
 namespace fs = std::filesystem;
 
@@ -154,12 +158,8 @@ TEST_F(PostprocessCli, EnsembleMuIsTheArrestedStatesMean) {
     std::getline(lines, line); // comment
     std::getline(lines, names);
     std::vector<std::vector<std::string>> rows;
-    while (std::getline(lines, line)) {
-        std::istringstream f(line);
-        rows.emplace_back();
-        for (std::string x; std::getline(f, x, '\t');)
-            rows.back().push_back(x);
-    }
+    while (std::getline(lines, line))
+        rows.push_back(tab_fields(line));
     ASSERT_EQ(rows.size(), 2u);
     EXPECT_EQ(names.substr(0, names.find('\t', names.find('\t') + 1) + 3), "mu_s\ttau_a\tmu");
     EXPECT_NEAR(std::stod(rows[0][2]), 0.31, 1e-12);
@@ -186,10 +186,7 @@ TEST_F(PostprocessCli, ARunawayRunIsCensoredAtTheTimeItReached) {
     while (std::getline(lines, line)) {
         if (line.rfind("100\t", 0) != 0)
             continue;
-        std::istringstream f(line);
-        std::vector<std::string> v;
-        for (std::string x; std::getline(f, x, '\t');)
-            v.push_back(x);
+        const auto v = tab_fields(line);
         ASSERT_GE(v.size(), 4u) << line;
         EXPECT_EQ(v[1], "2") << line; // at risk
         EXPECT_NEAR(std::stod(v[3]), 0.5, 1e-12) << line;

@@ -1,5 +1,7 @@
 // simulate as a user runs it: exit codes, one-line errors, no output file on failure,
 // bit-identical runs per seed, the HDF5 run file and its record.
+#include "support/tsv.hpp"
+
 #include "sim/trajectory_io.hpp"
 
 #include <gtest/gtest.h>
@@ -12,6 +14,8 @@
 #include <vector>
 
 namespace {
+
+using flowarrest::testing::tab_fields;
 
 namespace fs = std::filesystem;
 
@@ -103,17 +107,14 @@ TEST_F(SimulateCli, BlownUpRunExitsOneNamingTheStep) {
 TEST_F(SimulateCli, RunawayFlowEndsCensoredWithAWarningAndCannotBeExtended) {
     // Far above mu_c (tau_a = 0.4 p_a, measured mu ~ 0.78) under the fixed reference cell the
     // 200-sphere cell elongates without bound; measured: runaway at t = 2113 (~2 s). Expected:
-    // exit 0, a censored record with t_c < t_max, one warning line, end = "runaway" in the
-    // run file, and --resume with a later t_max changes nothing.
+    // exit 0, a censored record with t_c < t_max, one warning line, a censored run file,
+    // and --resume with a later t_max changes nothing.
     const fs::path h5 = dir_ / "runaway.h5";
     const Result r = run("--n 200 --mu-s 1 --tau 4e-5 --t-max 1e4 --out " + h5.string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("runaway flow"), std::string::npos) << r.err;
-    std::istringstream fields(r.out);
-    std::vector<std::string> f;
-    for (std::string x; std::getline(fields, x, '\t');)
-        f.push_back(x);
+    const auto f = tab_fields(r.out);
     ASSERT_EQ(f.size(), 13u) << r.out;
     EXPECT_EQ(f[5], "0");                        // not arrested
     EXPECT_LT(std::stod(f[6]), std::stod(f[7])); // censored before t_max
@@ -123,10 +124,7 @@ TEST_F(SimulateCli, RunawayFlowEndsCensoredWithAWarningAndCannotBeExtended) {
     const Result again = run("--resume " + h5.string() + " --t-max 2e4");
     EXPECT_EQ(again.code, 0) << again.err;
     // Not integrated on: the same t_c, mu and step count (t_max is the new one).
-    std::istringstream again_fields(again.out);
-    std::vector<std::string> g;
-    for (std::string x; std::getline(again_fields, x, '\t');)
-        g.push_back(x);
+    const auto g = tab_fields(again.out);
     ASSERT_EQ(g.size(), 13u) << again.out;
     EXPECT_EQ(g[5], "0");
     EXPECT_EQ(g[6], f[6]);
@@ -142,10 +140,7 @@ TEST_F(SimulateCli, StretchedCellEndsTheRunAndTheLimitIsValidated) {
     const Result r = run("--n 200 --mu-s 1 --tau 2e-5 --t-max 3000 --runaway-stretch 1.2");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("runaway flow"), std::string::npos) << r.err;
-    std::istringstream fields(r.out);
-    std::vector<std::string> f;
-    for (std::string x; std::getline(fields, x, '\t');)
-        f.push_back(x);
+    const auto f = tab_fields(r.out);
     ASSERT_EQ(f.size(), 13u) << r.out;
     EXPECT_EQ(f[5], "0");
     EXPECT_LT(std::stod(f[6]), 3000.0);

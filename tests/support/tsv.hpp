@@ -24,30 +24,34 @@ struct Table {
     }
 };
 
+// The tab-separated fields of one line (a trailing newline stays on the last field).
+inline std::vector<std::string> tab_fields(const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream ss(line);
+    std::string field;
+    while (std::getline(ss, field, '\t'))
+        out.push_back(field);
+    return out;
+}
+
 inline Table read_tsv(const std::string& path) {
     std::ifstream in(path);
     if (!in)
         throw std::runtime_error("cannot open " + path);
     Table table;
     std::string line;
-    auto split = [](const std::string& s) {
-        std::vector<std::string> out;
-        std::stringstream ss(s);
-        std::string field;
-        while (std::getline(ss, field, '\t'))
-            out.push_back(field);
-        return out;
-    };
     std::getline(in, line);
-    table.header = split(line);
+    table.header = tab_fields(line);
     while (std::getline(in, line))
         if (!line.empty())
-            table.rows.push_back(split(line));
+            table.rows.push_back(tab_fields(line));
     return table;
 }
 
+#ifdef FLOWARREST_TEST_DATA_DIR
 inline std::string data_path(const std::string& name) {
     return std::string(FLOWARREST_TEST_DATA_DIR) + "/" + name;
 }
+#endif
 
 } // namespace flowarrest::testing
