@@ -1,5 +1,5 @@
 # SCALE=laptop: about 2 hours on 2 cores. N = 1000 (data/scenes/laptop.ini: METHOD's cell,
-# arrest threshold 1e-7), three frictions from 1e-3 to 1, 12 seeds (8 at mu_s = 0.065), stresses chosen from a first
+# arrest threshold 1e-7), three frictions from 1e-3 to 1, 12 seeds (4 at mu_s = 0.065), stresses chosen from a first
 # pass at mu_s = 1 (arrested mu ~ 2.6-2.8 tau_a/p_a with the dilute reference cell; at
 # tau_a = 1.1e-5 4 of 12 arrested at mu = 0.28-0.33, at 1.25e-5 all ran away, so mu_c ~ 0.34)
 # and the PRL's mu_c at the other frictions. The largest stress per friction may flow.
@@ -7,8 +7,8 @@ N := 1000
 SCENE := $(ROOT)/data/scenes/laptop.ini
 T_MAX := 2e4
 SEEDS := $(shell seq 1 12)
-# Eight at the intermediate friction, to keep the scale within about 2 hours on 2 cores.
-SEEDS_mid := $(shell seq 1 8)
+# Four at the intermediate friction, to keep the scale within about 2 hours on 2 cores.
+SEEDS_mid := $(shell seq 1 4)
 FRICTIONS := high low mid
 MU_S_low := 0.001
 MU_S_mid := 0.065
