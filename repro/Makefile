@@ -74,10 +74,13 @@ $(OUT)/table_lognormal.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_lognormal.tsv
 $(OUT)/table.md: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
 	$(BIN)/tabulate --format markdown --out $@ $^
 
-# Fig. 2: gamma_dot(t) and phi(t) of seed 1 at every stress of one friction.
+# Fig. 2: gamma_dot(t) and phi(t) of seed 1 at every stress of one friction, with the scene's
+# arrest threshold (gamma-dot-min, else simulate's default 1e-9).
+THRESHOLD := $(or $(shell awk -F'[ =]+' '$$1 == "gamma-dot-min" { print $$2 }' $(SCENE)),1e-9)
 FIG2_SERIES := $(foreach t,$(TAUS_$(FIG2_FRICTION)),$(OUT)/runs/$(FIG2_FRICTION)/$(t)/1.tsv)
 $(OUT)/fig2.png: $(FIG2_SERIES) $(ROOT)/repro/plots/fig2.gp
-	gnuplot -e "files='$(FIG2_SERIES:.tsv=.series.tsv)'; out='$(OUT)/fig2'" $(ROOT)/repro/plots/fig2.gp
+	gnuplot -e "files='$(FIG2_SERIES:.tsv=.series.tsv)'; out='$(OUT)/fig2'; threshold=$(THRESHOLD)" \
+	    $(ROOT)/repro/plots/fig2.gp
 
 # Fig. 3: survival of t_c per (mu_s, tau_a) group with the fitted log-normal.
 $(OUT)/fig3.png: $(OUT)/runs.tsv $(OUT)/ensemble.tsv $(ROOT)/repro/plots/fig3.sh
