@@ -228,10 +228,10 @@ bool ArrestRun::advance(const std::function<bool()>& pause, long pause_check_ste
 void ArrestRun::extend(double t_max) {
     if (!(t_max > config_.t_max))
         throw ConfigError(must_be("t_max of the extension", t_max, "> the run's t_max"));
-    config_.t_max = t_max;
     if (runaway_)
         throw ConfigError("cannot extend a run that ended as a runaway flow (its cell became "
-                          "too thin to continue)");
+                          "too thin or too stretched to continue)");
+    config_.t_max = t_max;
     if (!detector_.arrested())
         finished_ = false;
 }

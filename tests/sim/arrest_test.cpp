@@ -1,3 +1,5 @@
+#include "common/errors.hpp"
+
 #include "sim/arrest.hpp"
 #include "sim/arrest_run.hpp"
 
@@ -67,4 +69,24 @@ TEST(RunConfig, RunawayWidthFactorMustLeaveRoomForTheNeighbourList) {
     const auto problems = c.validate();
     ASSERT_EQ(problems.size(), 1u);
     EXPECT_NE(problems[0].find("runaway_width_factor"), std::string::npos);
+}
+
+TEST(ArrestRun, RunawayFlowEndsCensoredAndRefusesExtension) {
+    // 200 spheres far above mu_c (tau_a = 0.4 p_a): the stress-controlled cell stretches
+    // without bound; measured, the run ends as a runaway at t = 2113 of 1e4 (about 2 s).
+    RunConfig c;
+    c.n = 200;
+    c.sim.contact.mu_s = 1.0;
+    c.tau_a = 4e-5;
+    c.t_max = 1e4;
+    ArrestRun run(c);
+    run.advance();
+    const RunResult r = run.result();
+    ASSERT_TRUE(run.finished());
+    EXPECT_TRUE(r.runaway);
+    EXPECT_FALSE(r.arrested);
+    EXPECT_LT(r.t_end, c.t_max);
+    // Extending it is refused, and leaves its t_max as it was.
+    EXPECT_THROW(run.extend(2e4), flowarrest::ConfigError);
+    EXPECT_EQ(run.result().t_max, c.t_max);
 }
