@@ -218,7 +218,7 @@ MeanInterval lognormal_mean_interval(const LognormalFit& fit, double confidence)
         return r;
     const double z = gsl_cdf_ugaussian_Pinv(0.5 * (1.0 + confidence));
     const double half = z * std::sqrt(var);
-    r.estimate = std::exp(log_mean);
+    r.estimate = fit.mean; // e^(m + s^2/2), already in the fit
     r.low = std::exp(log_mean - half);
     r.high = std::exp(log_mean + half);
     r.ok = std::isfinite(r.estimate) && std::isfinite(r.high);

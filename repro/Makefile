@@ -18,12 +18,13 @@ all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.t
 runs: $(RUNS)
 
 # A run depends on its scene file and on a stamp holding the parameters it is run with
-# (N, t_max, mu_s): the stamp is rewritten only when they change, so editing the scale file
+# (scene path, N, t_max, mu_s): the stamp is rewritten only when they change (the scene's
+# content is a prerequisite of its own), so editing the scale file
 # (adding stresses or seeds, say) reruns only the runs whose parameters changed.
 define STAMP_RULE
 $(OUT)/runs/$(1)/parameters: FORCE
 	@mkdir -p $$(@D)
-	@printf 'n=%s t_max=%s mu_s=%s\n' '$(N)' '$(T_MAX)' '$(MU_S_$(1))' > $$@.new
+	@printf 'scene=%s n=%s t_max=%s mu_s=%s\n' '$(SCENE)' '$(N)' '$(T_MAX)' '$(MU_S_$(1))' > $$@.new
 	@if cmp -s $$@.new $$@; then rm $$@.new; else mv $$@.new $$@; fi
 endef
 $(foreach f,$(FRICTIONS),$(eval $(call STAMP_RULE,$(f))))

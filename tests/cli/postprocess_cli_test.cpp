@@ -61,6 +61,10 @@ class PostprocessCli : public ::testing::Test {
     fs::path dir_;
 };
 
+// The column line of simulate's records.
+const std::string kRecordHeader =
+    "mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s\n";
+
 int count_lines(const std::string& s) {
     int n = 0;
     for (char c : s)
@@ -144,13 +148,11 @@ TEST_F(PostprocessCli, OutputReadsBackExactlyAndRecordsTheVersion) {
 TEST_F(PostprocessCli, EnsembleMuIsTheArrestedStatesMean) {
     // Two arrested runs (mu 0.30, 0.32) and one flowing run (mu 0.60): the group's mu is
     // 0.31, mu_all 0.40666...; a group without arrests has mu NA. Exact to print precision.
-    const std::string header =
-        "mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s\n";
-    const fs::path in =
-        file("runs.tsv", header + "1\t1e-5\t1e-4\t10\t1\t1\t100\t1000\t0.30\t0.59\t4\t1\t1\n"
-                                  "1\t1e-5\t1e-4\t10\t2\t1\t300\t1000\t0.32\t0.59\t4\t1\t1\n"
-                                  "1\t1e-5\t1e-4\t10\t3\t0\t700\t1000\t0.60\t0.50\t1\t1\t1\n"
-                                  "1\t2e-5\t1e-4\t10\t1\t0\t1000\t1000\t0.70\t0.50\t1\t1\t1\n");
+    const fs::path in = file(
+        "runs.tsv", kRecordHeader + "1\t1e-5\t1e-4\t10\t1\t1\t100\t1000\t0.30\t0.59\t4\t1\t1\n"
+                                    "1\t1e-5\t1e-4\t10\t2\t1\t300\t1000\t0.32\t0.59\t4\t1\t1\n"
+                                    "1\t1e-5\t1e-4\t10\t3\t0\t700\t1000\t0.60\t0.50\t1\t1\t1\n"
+                                    "1\t2e-5\t1e-4\t10\t1\t0\t1000\t1000\t0.70\t0.50\t1\t1\t1\n");
     const CommandResult e = run("ensemble --resamples 200 " + in.string());
     ASSERT_EQ(e.code, 0) << e.err;
     std::istringstream lines(e.out);
@@ -172,12 +174,10 @@ TEST_F(PostprocessCli, ARunawayRunIsCensoredAtTheTimeItReached) {
     // Arrests at 100 and 200, and a run censored early at t_c = 50 < t_max = 1000 (a runaway
     // flow). Kaplan-Meier: at t = 100 two runs are at risk, so C drops to 1/2 (it would be
     // 2/3 were the run censored at t_max).
-    const std::string header =
-        "mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s\n";
-    const fs::path in =
-        file("runs.tsv", header + "1\t1e-5\t1e-4\t10\t1\t1\t100\t1000\t0.3\t0.59\t4\t1\t1\n"
-                                  "1\t1e-5\t1e-4\t10\t2\t0\t50\t1000\t0.6\t0.50\t1\t1\t1\n"
-                                  "1\t1e-5\t1e-4\t10\t3\t1\t200\t1000\t0.3\t0.59\t4\t1\t1\n");
+    const fs::path in = file(
+        "runs.tsv", kRecordHeader + "1\t1e-5\t1e-4\t10\t1\t1\t100\t1000\t0.3\t0.59\t4\t1\t1\n"
+                                    "1\t1e-5\t1e-4\t10\t2\t0\t50\t1000\t0.6\t0.50\t1\t1\t1\n"
+                                    "1\t1e-5\t1e-4\t10\t3\t1\t200\t1000\t0.3\t0.59\t4\t1\t1\n");
     const CommandResult r = run("survival " + in.string());
     ASSERT_EQ(r.code, 0) << r.err;
     std::istringstream lines(r.out);
@@ -201,7 +201,7 @@ TEST_F(PostprocessCli, EnsemblePipesIntoPowerlaw) {
     std::mt19937_64 rng(3);
     std::normal_distribution<double> normal(0.0, 1.0);
     std::ostringstream runs;
-    runs << "mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s\n";
+    runs << kRecordHeader;
     int seed = 0;
     for (const auto& [mu_s, mu_c] : {std::pair{0.001, 0.12}, std::pair{1.0, 0.35}}) {
         for (int k = 0; k < 6; ++k) {
