@@ -16,11 +16,13 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <memory>
 #include <set>
 #include <sstream>
 #include <unistd.h>
+#include <utility>
 
 namespace po = boost::program_options;
 using namespace flowarrest;
@@ -43,7 +45,7 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
         "mu-s", po::value<double>(&ct.mu_s)->default_value(1.0),
         "Coulomb friction coefficient, >= 0")("tau",
                                               po::value<double>(&c.tau_a)->default_value(0.0),
-                                              "applied shear stress tau_a (PK2, xy)")(
+                                              "applied shear stress tau_a, xy (Cauchy under mixed and cauchy control: mu = tau/p_a)")(
         "p", po::value<double>(&c.p_a)->default_value(1e-4), "applied pressure p_a (paper 1e-4)")(
         "phi0", po::value<double>(&c.phi0)->default_value(0.05),
         "initial packing fraction (paper 0.05)")(
@@ -61,16 +63,33 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
         "torque-arm", po::value<std::string>()->default_value("radius"),
         "radius (LAMMPS) or contact_point")(
         "skin", po::value<double>(&c.sim.skin)->default_value(0.2), "neighbour skin")(
-        "cell-mass-factor", po::value<double>(&c.cell_mass_factor)->default_value(1.0),
-        "W in units of N m l^2")("cell-damping",
+        "cell-mass-factor", po::value<double>(&c.cell_mass_factor)->default_value(0.3),
+        "W of the shear (non-volume) cell modes, in units of N m l^2")("cell-damping",
                                  po::value<double>(&c.cell_damping)->default_value(0.0),
                                  "cell drag rate, 1/tau0")(
+        "control", po::value<std::string>()->default_value("mixed"),
+        "stress control: pk2 (Parrinello-Rahman, PK2 deviator, see --reference), cauchy "
+        "(all six components, Cauchy), mixed (volume on p, xy tilt on sigma_xy, shape held)")(
+        "volume-mass-factor", po::value<double>(&c.volume_mass_factor)->default_value(1.0),
+        "mass W_v of the isotropic (volume) cell mode, in units of N m l^2")(
+        "volume-damping", po::value<double>(&c.volume_damping)->default_value(0.0),
+        "drag on the volume mode only, 1/tau0")(
+        "volume-quench", po::value<std::string>()->default_value("first"),
+        "zero the volume rate when it opposes its driving force (FIRE power test): off, "
+        "first (the first time only: the collapse's rebound) or always")(
         "reference", po::value<std::string>()->default_value("fixed"),
-        "PK2 reference cell: fixed, flip_consistent, reset_every, current")(
+        "PK2 reference cell (control pk2): fixed, flip_consistent, reset_every, current")(
         "reference-reset", po::value<long>(&c.reference_reset_interval)->default_value(1000),
         "steps, for reset_every")("gamma-dot-min",
                                   po::value<double>(&c.arrest.gamma_dot_min)->default_value(1e-9),
                                   "arrest threshold (paper 1e-9)")(
+        "arrest-rate", po::value<std::string>()->default_value("full"),
+        "strain rate the arrest test reads: full sqrt(2 D:D) or deviatoric sqrt(2 D':D')")(
+        "arrest-criterion", po::value<std::string>()->default_value("sustained"),
+        "sustained (t_c = start of the first --sustain-time below the threshold) or "
+        "first_crossing (the PRL: the first time below)")(
+        "sustain-time", po::value<double>(&c.arrest.sustain_time)->default_value(100.0),
+        "tau0 the rate must stay below the threshold (sustained criterion)")(
         "hold-time", po::value<double>(&c.hold_time)->default_value(0.0),
         "keep running this long after t_c")(
         "runaway-stretch", po::value<double>(&c.runaway_stretch)->default_value(8.0),
@@ -98,14 +117,22 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
     return d;
 }
 
-sim::ReferencePolicy parse_reference(const std::string& s) {
-    for (auto p : {sim::ReferencePolicy::fixed, sim::ReferencePolicy::flip_consistent,
-                   sim::ReferencePolicy::reset_every, sim::ReferencePolicy::current})
-        if (s == sim::to_string(p))
-            return p;
-    throw ConfigError("--reference must be fixed, flip_consistent, reset_every or current (got " +
-                      s + ")");
+// The value of a string option that names one of `choices`; anything else is bad input
+// naming the option and the allowed names.
+template <class E>
+E parse_choice(const po::variables_map& vm, const std::string& option,
+               std::initializer_list<std::pair<const char*, E>> choices) {
+    const std::string value = vm[option].as<std::string>();
+    std::string names;
+    for (const auto& [name, e] : choices) {
+        if (value == name)
+            return e;
+        names += (names.empty() ? "" : ", ") + std::string(name);
+    }
+    throw ConfigError("--" + option + " must be one of " + names + " (got " + value + ")");
 }
+// A choice named as the library names it (the name run files store).
+template <class E> std::pair<const char*, E> named(E e) { return {sim::to_string(e), e}; }
 
 sim::ParameterList parameter_list(const sim::RunConfig& c) {
     const auto& ct = c.sim.contact;
@@ -131,6 +158,11 @@ sim::ParameterList parameter_list(const sim::RunConfig& c) {
             {"cell_damping", f(c.cell_damping)},
             {"reference", sim::to_string(c.reference)},
             {"reference_reset_interval", std::to_string(c.reference_reset_interval)},
+            {"control", sim::to_string(c.control)},
+            {"volume_mass_factor", f(c.volume_mass_factor)},
+            {"volume_mass", f(sim::ArrestRun::volume_mass(c))},
+            {"volume_damping", f(c.volume_damping)},
+            {"volume_quench", sim::to_string(c.volume_quench)},
             {"t_max", f(c.t_max)},
             {"hold_time", f(c.hold_time)},
             {"runaway_width_factor", f(c.runaway_width_factor)},
@@ -139,6 +171,8 @@ sim::ParameterList parameter_list(const sim::RunConfig& c) {
             {"mobile_gamma_dot", f(c.arrest.mobile_gamma_dot)},
             {"mobile_phi", f(c.arrest.mobile_phi)},
             {"sustain_time", f(c.arrest.sustain_time)},
+            {"arrest_rate", sim::to_string(c.arrest.rate)},
+            {"arrest_criterion", sim::to_string(c.arrest.criterion)},
             {"mu_window", f(c.mu_window)},
             {"sampling", c.sampling == sim::Sampling::linear ? "linear" : "log"},
             {"samples_per_decade", f(c.samples_per_decade)},
@@ -233,21 +267,28 @@ int body(int argc, char** argv) {
     auto& ct = config.sim.contact;
     ct.k_t = vm["k-t-ratio"].as<double>() * ct.k_n;
     ct.gamma_t = vm["gamma-t-ratio"].as<double>() * ct.gamma_n;
-    const std::string arm = vm["torque-arm"].as<std::string>();
-    if (arm == "radius")
-        ct.torque_arm = sim::TorqueArm::radius;
-    else if (arm == "contact_point")
-        ct.torque_arm = sim::TorqueArm::contact_point;
-    else
-        throw ConfigError("--torque-arm must be radius or contact_point (got " + arm + ")");
-    config.reference = parse_reference(vm["reference"].as<std::string>());
-    const std::string sampling = vm["sampling"].as<std::string>();
-    if (sampling == "log")
-        config.sampling = sim::Sampling::logarithmic;
-    else if (sampling == "linear")
-        config.sampling = sim::Sampling::linear;
-    else
-        throw ConfigError("--sampling must be log or linear (got " + sampling + ")");
+    ct.torque_arm = parse_choice<sim::TorqueArm>(
+        vm, "torque-arm",
+        {{"radius", sim::TorqueArm::radius}, {"contact_point", sim::TorqueArm::contact_point}});
+    using sim::ArrestCriterion, sim::ArrestRate, sim::ControlMode, sim::ReferencePolicy,
+        sim::VolumeQuench;
+    config.reference = parse_choice<ReferencePolicy>(
+        vm, "reference",
+        {named(ReferencePolicy::fixed), named(ReferencePolicy::flip_consistent),
+         named(ReferencePolicy::reset_every), named(ReferencePolicy::current)});
+    config.control = parse_choice<ControlMode>(
+        vm, "control",
+        {named(ControlMode::pk2), named(ControlMode::cauchy), named(ControlMode::mixed)});
+    config.volume_quench = parse_choice<VolumeQuench>(
+        vm, "volume-quench",
+        {named(VolumeQuench::off), named(VolumeQuench::first), named(VolumeQuench::always)});
+    config.arrest.rate = parse_choice<ArrestRate>(
+        vm, "arrest-rate", {named(ArrestRate::full), named(ArrestRate::deviatoric)});
+    config.arrest.criterion = parse_choice<ArrestCriterion>(
+        vm, "arrest-criterion",
+        {named(ArrestCriterion::sustained), named(ArrestCriterion::first_crossing)});
+    config.sampling = parse_choice<sim::Sampling>(
+        vm, "sampling", {{"log", sim::Sampling::logarithmic}, {"linear", sim::Sampling::linear}});
     const int threads = vm["threads"].as<int>();
     if (threads < 1)
         throw ConfigError("--threads must be >= 1 (got " + std::to_string(threads) + ")");
@@ -344,8 +385,8 @@ int body(int argc, char** argv) {
     if (r.runaway)
         std::fprintf(stderr,
                      "simulate: warning: runaway flow: at t = %.6g the cell became too thin or too "
-                     "stretched (--runaway-stretch) to continue (fixed-reference PK2 control has "
-                     "no steady flow); recorded as censored at t_c = %.6g < t_max\n",
+                     "stretched (--runaway-stretch) to continue (PK2 and full Cauchy control have "
+                     "no steady flow; --control mixed has); recorded as censored at t_c = %.6g < t_max\n",
                      r.t_end, r.t_end);
 
     if (!out_path.empty())

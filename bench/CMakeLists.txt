@@ -5,3 +5,7 @@ target_link_libraries(bench_core PRIVATE flowarrest::sim OpenMP::OpenMP_CXX flow
 add_executable(bench_bootstrap bench_bootstrap.cpp)
 target_link_libraries(bench_bootstrap PRIVATE flowarrest::analysis OpenMP::OpenMP_CXX
     flowarrest_warnings flowarrest_optimise)
+
+add_executable(quench_bias quench_bias.cpp)
+target_link_libraries(quench_bias PRIVATE flowarrest::sim OpenMP::OpenMP_CXX flowarrest_warnings
+    flowarrest_optimise)

@@ -7,6 +7,25 @@
 
 namespace flowarrest::sim {
 
+const char* to_string(ArrestRate r) {
+    return r == ArrestRate::full ? "full" : "deviatoric";
+}
+const char* to_string(ArrestCriterion c) {
+    return c == ArrestCriterion::sustained ? "sustained" : "first_crossing";
+}
+std::optional<ArrestRate> arrest_rate_from_string(const std::string& s) {
+    for (auto r : {ArrestRate::deviatoric, ArrestRate::full})
+        if (s == to_string(r))
+            return r;
+    return std::nullopt;
+}
+std::optional<ArrestCriterion> arrest_criterion_from_string(const std::string& s) {
+    for (auto c : {ArrestCriterion::first_crossing, ArrestCriterion::sustained})
+        if (s == to_string(c))
+            return c;
+    return std::nullopt;
+}
+
 std::vector<std::string> ArrestParams::validate() const {
     std::vector<std::string> problems;
     auto say = [&](const char* name, double v, const char* req) {
@@ -20,6 +39,8 @@ std::vector<std::string> ArrestParams::validate() const {
         say("mobile_phi", mobile_phi, "> 0");
     if (!(std::isfinite(sustain_time) && sustain_time >= 0.0))
         say("sustain_time", sustain_time, ">= 0");
+    if (criterion == ArrestCriterion::sustained && !(sustain_time > 0.0))
+        say("sustain_time", sustain_time, "> 0 under the sustained arrest criterion");
     return problems;
 }
 
@@ -40,7 +61,7 @@ bool ArrestDetector::update(double t, double gamma_dot, double phi) {
     } else {
         below_since_ = -1.0;
     }
-    return t_c_.has_value();
+    return arrested();
 }
 
 ArrestDetector::State ArrestDetector::state() const {

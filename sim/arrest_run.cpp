@@ -31,6 +31,10 @@ std::vector<std::string> RunConfig::validate() const {
         problems.push_back(must_be("cell_mass_factor", cell_mass_factor, "> 0"));
     if (!(std::isfinite(cell_damping) && cell_damping >= 0.0))
         problems.push_back(must_be("cell_damping", cell_damping, ">= 0"));
+    if (!(std::isfinite(volume_mass_factor) && volume_mass_factor > 0.0))
+        problems.push_back(must_be("volume_mass_factor", volume_mass_factor, "> 0"));
+    if (!(std::isfinite(volume_damping) && volume_damping >= 0.0))
+        problems.push_back(must_be("volume_damping", volume_damping, ">= 0"));
     if (!(std::isfinite(t_max) && t_max > 0.0))
         problems.push_back(must_be("t_max", t_max, "> 0"));
     if (!(std::isfinite(runaway_width_factor) && runaway_width_factor > 2.0))
@@ -51,12 +55,22 @@ std::vector<std::string> RunConfig::validate() const {
     return problems;
 }
 
-double ArrestRun::cell_mass(const RunConfig& c) {
-    // METHOD.md 4.4: W = N m l^2 with l the edge of the jammed cell (phi ~ 0.6), so that the
-    // cell responds on the acoustic crossing time of the sample.
+namespace {
+// METHOD.md 4.4: masses in units of N m l^2 with l the edge of the jammed cell (phi ~ 0.6), so
+// that a factor 1 responds on the acoustic crossing time of the sample.
+double mass_in_cell_units(const RunConfig& c, double factor) {
     const double nd = static_cast<double>(c.n);
     const double edge = std::cbrt(nd * std::numbers::pi / 6.0 * mean_cubed_diameter(c.width) / 0.6);
-    return c.cell_mass_factor * nd * edge * edge;
+    return factor * nd * edge * edge;
+}
+} // namespace
+
+double ArrestRun::cell_mass(const RunConfig& c) {
+    return mass_in_cell_units(c, c.cell_mass_factor);
+}
+
+double ArrestRun::volume_mass(const RunConfig& c) {
+    return mass_in_cell_units(c, c.volume_mass_factor);
 }
 
 CellDynamicsParams ArrestRun::cell_dynamics_params(const RunConfig& c) {
@@ -66,6 +80,10 @@ CellDynamicsParams ArrestRun::cell_dynamics_params(const RunConfig& c) {
     cp.damping = c.cell_damping;
     cp.reference = c.reference;
     cp.reset_interval = c.reference_reset_interval;
+    cp.control = c.control;
+    cp.volume_mass_w = volume_mass(c);
+    cp.volume_damping = c.volume_damping;
+    cp.volume_quench = c.volume_quench;
     return cp;
 }
 
@@ -87,7 +105,7 @@ ArrestRun::ArrestRun(const RunConfig& config, const RunCheckpoint& cp)
     throw_if_invalid(config_.validate());
     auto driver =
         std::make_unique<ParrinelloRahman>(cell_dynamics_params(config_), cp.reference_cell);
-    driver->restore(cp.reference_cell, cp.half_kicks);
+    driver->restore(cp.reference_cell, cp.half_kicks, cp.quench_armed);
     driver_ = driver.get();
     solid_volume_ = solid_volume(cp.simulation.particles);
     sim_ = std::make_unique<Simulation>(cp.simulation, config_.sim, std::move(driver));
@@ -111,6 +129,7 @@ RunCheckpoint ArrestRun::checkpoint() const {
     cp.simulation = sim_->state();
     cp.reference_cell = driver_->reference_cell();
     cp.half_kicks = driver_->half_kicks();
+    cp.quench_armed = driver_->quench_armed();
     cp.detector = detector_.state();
     cp.samples = samples_;
     cp.mu_history.assign(mu_history_.begin(), mu_history_.end());
@@ -130,8 +149,7 @@ RunSample ArrestRun::sample_now() const {
     const Mat3& L = s.cell().velocity_gradient();
     r.gamma_dot = shear_rate_invariant(L);
     r.volumetric_rate = volumetric_rate(L);
-    const Mat3 D = strain_rate_tensor(L);
-    r.gamma_dot_full = std::sqrt(2.0 * D.cwiseProduct(D).sum());
+    r.gamma_dot_full = full_strain_rate(L);
     r.phi = packing_fraction(s.particles(), s.cell());
     r.cauchy = s.stress();
     const StressInvariants inv = stress_invariants(r.cauchy);
@@ -162,6 +180,30 @@ void ArrestRun::record_sample() {
         observer_(*this);
 }
 
+std::pair<double, double> ArrestRun::mu_window_mean(double t_end) const {
+    // Under the PRL's first-crossing criterion the history holds exactly the window (the
+    // arithmetic of earlier versions, kept bit for bit); under the sustained one it reaches
+    // further back, and the window [t_end - mu_window, t_end] is picked out of it.
+    const bool all = config_.arrest.criterion == ArrestCriterion::first_crossing;
+    double sum = 0.0, first = t_end;
+    long count = 0;
+    for (const auto& [tt, mu] : mu_history_)
+        if (all || (tt >= t_end - config_.mu_window && tt <= t_end)) {
+            sum += mu;
+            first = std::min(first, tt);
+            ++count;
+        }
+    if (count == 0)
+        return {0.0, -1.0};
+    return {sum / static_cast<double>(count), t_end - first};
+}
+
+double ArrestRun::mu_history_span() const {
+    return config_.mu_window + (config_.arrest.criterion == ArrestCriterion::sustained
+                                    ? config_.arrest.sustain_time
+                                    : 0.0);
+}
+
 double ArrestRun::next_sample_time() const {
     if (config_.sampling == Sampling::linear)
         return static_cast<double>(sample_index_) * config_.sample_interval;
@@ -187,22 +229,22 @@ bool ArrestRun::advance(const std::function<bool()>& pause, long pause_check_ste
         s.step();
         const double t = s.time();
         const Mat3& L = s.cell().velocity_gradient();
-        const double gamma_dot = shear_rate_invariant(L);
+        const double rate = config_.arrest.rate == ArrestRate::full ? full_strain_rate(L)
+                                                                    : shear_rate_invariant(L);
         if (s.step_count() % config_.mu_every == 0) {
             mu_history_.emplace_back(t, stress_invariants(s.stress()).mu);
-            while (!mu_history_.empty() && mu_history_.front().first < t - config_.mu_window)
+            // Under the sustained criterion t_c lies sustain_time in the past when it is
+            // found, so the window before it must still be at hand.
+            while (!mu_history_.empty() && mu_history_.front().first < t - mu_history_span())
                 mu_history_.pop_front();
         }
         const bool was_arrested = detector_.arrested();
-        const bool arrested = detector_.update(t, gamma_dot, solid_volume_ / s.cell().volume());
+        const bool arrested = detector_.update(t, rate, solid_volume_ / s.cell().volume());
         if (arrested && !was_arrested) {
-            double sum = 0.0;
-            for (const auto& [tt, mu] : mu_history_)
-                sum += mu;
-            mu_at_arrest_ = mu_history_.empty() ? stress_invariants(s.stress()).mu
-                                                : sum / static_cast<double>(mu_history_.size());
-            mu_window_used_ = mu_history_.empty() ? 0.0 : t - mu_history_.front().first;
-            record_sample(); // the state at t_c
+            const auto [mean, used] = mu_window_mean(*detector_.t_c());
+            mu_at_arrest_ = used < 0.0 ? stress_invariants(s.stress()).mu : mean;
+            mu_window_used_ = std::max(used, 0.0);
+            record_sample(); // the state at t_c (at t_c + sustain_time when sustained)
         }
         if (t >= next_sample_time())
             record_sample();
@@ -241,6 +283,7 @@ RunResult ArrestRun::result() const {
     r.arrested = detector_.arrested();
     r.t_c = detector_.t_c().value_or(0.0);
     r.t_c_sustained = detector_.t_c_sustained().value_or(-1.0);
+    r.t_c_first_crossing = detector_.t_first_crossing().value_or(-1.0);
     r.t_end = sim_->time();
     r.runaway = runaway_;
     r.t_max = config_.t_max;
@@ -249,18 +292,18 @@ RunResult ArrestRun::result() const {
     if (r.arrested) {
         r.mu = mu_at_arrest_;
         r.mu_window_used = mu_window_used_;
-        // phi and Z at t_c: the sample recorded at arrest.
+        // phi and Z at t_c: the first sample at or after it (recorded at arrest; under the
+        // sustained criterion at most sustain_time later, with the rate below threshold since).
         for (const auto& smp : samples_)
-            if (smp.t == r.t_c) {
+            if (smp.t >= r.t_c) {
                 r.phi = smp.phi;
                 r.Z = smp.Z;
+                break;
             }
     } else {
-        double sum = 0.0;
-        for (const auto& [tt, mu] : mu_history_)
-            sum += mu;
-        r.mu = mu_history_.empty() ? now.mu : sum / static_cast<double>(mu_history_.size());
-        r.mu_window_used = mu_history_.empty() ? 0.0 : r.t_end - mu_history_.front().first;
+        const auto [mean, used] = mu_window_mean(r.t_end);
+        r.mu = used < 0.0 ? now.mu : mean;
+        r.mu_window_used = std::max(used, 0.0);
         r.phi = now.phi;
         r.Z = now.Z;
     }

@@ -26,13 +26,23 @@ struct RunConfig {
     SimulationParams sim;          // contact model, dt, skin, ...
     double p_a = 1e-4;             // applied pressure, k_n/d (PRL)
     double tau_a = 0.0;            // applied shear stress S_xy, k_n/d
-    double cell_mass_factor = 1.0; // W = factor N m l^2, l = (N pi <D^3> / (6 x 0.6))^(1/3)
+    // The cell (docs/simulate.md, "Choosing the stress control"): mixed control, a shear mass
+    // W = 0.3 N m l^2 and a volume mass W_v = N m l^2 quenched once, l = (N pi <D^3> /
+    // (6 x 0.6))^(1/3) the edge of the jammed cell.
+    double cell_mass_factor = 0.3; // W = factor N m l^2
     double cell_damping = 0.0;     // 1/tau0
-    ReferencePolicy reference = ReferencePolicy::fixed;
+    ReferencePolicy reference = ReferencePolicy::fixed; // PK2 reference (control = pk2)
     long reference_reset_interval = 1000;
+    ControlMode control = ControlMode::mixed; // which cell components respond, and how
+    double volume_mass_factor = 1.0;          // mass of the isotropic cell mode, units N m l^2
+    double volume_damping = 0.0;              // drag on the isotropic mode only, 1/tau0
+    VolumeQuench volume_quench = VolumeQuench::first; // FIRE power test on the volume mode
     double t_max = 2e5;     // tau0 (PRL: 1e7 steps of 0.02)
     double hold_time = 0.0; // tau0 to keep integrating after t_c (0: stop at t_c)
-    ArrestParams arrest;
+    // Under mixed control gamma_dot is |L_xy| alone, which passes through zero when the shear
+    // reverses and ignores a volume still compacting: the arrest test reads the full rate and
+    // must hold for sustain_time (docs/simulate.md, "Arrest under mixed control").
+    ArrestParams arrest{.rate = ArrestRate::full, .criterion = ArrestCriterion::sustained};
     Sampling sampling = Sampling::logarithmic;
     double samples_per_decade = 20.0; // logarithmic sampling, from t = 1 tau0
     double sample_interval = 100.0;   // linear sampling, tau0
@@ -60,6 +70,7 @@ struct RunResult {
     bool arrested = false;
     double t_c = 0;            // arrest time (valid when arrested)
     double t_c_sustained = -1; // first t below threshold for sustain_time; -1 if not seen
+    double t_c_first_crossing = -1; // first t below threshold (the PRL's t_c); -1 if not seen
     double t_end = 0;          // time reached
     bool runaway = false;      // ended early, censored: the flowing cell became too thin
     double t_max = 0;
@@ -74,6 +85,7 @@ struct RunCheckpoint {
     SimulationState simulation;
     Mat3 reference_cell = Mat3::Identity();
     long half_kicks = 0;
+    bool quench_armed = true; // the driver's volume quench can still fire
     ArrestDetector::State detector;
     std::vector<RunSample> samples;
     std::vector<std::pair<double, double>> mu_history;
@@ -104,7 +116,8 @@ class ArrestRun {
     const ParrinelloRahman& cell_driver() const { return *driver_; }
     const ArrestDetector& detector() const { return detector_; }
 
-    static double cell_mass(const RunConfig& config);
+    static double cell_mass(const RunConfig& config);   // W of the shear (non-volume) modes
+    static double volume_mass(const RunConfig& config); // W_v of the volume mode
     static CellDynamicsParams cell_dynamics_params(const RunConfig& config);
     // Called after every time-series sample is recorded (for trajectory dumps).
     void set_sample_observer(std::function<void(const ArrestRun&)> observer) {
@@ -115,6 +128,9 @@ class ArrestRun {
     RunSample sample_now() const;
     void record_sample();
     double next_sample_time() const;
+    double mu_history_span() const; // how far back the (t, mu) history reaches
+    // Mean mu over the window ending at t_end and the span it covered (-1: no samples).
+    std::pair<double, double> mu_window_mean(double t_end) const;
 
     RunConfig config_;
     std::unique_ptr<Simulation> sim_;

@@ -3,6 +3,7 @@
 #include "common/errors.hpp"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 namespace flowarrest::sim {
@@ -21,6 +22,44 @@ const char* to_string(ReferencePolicy p) {
     return "unknown";
 }
 
+const char* to_string(ControlMode m) {
+    switch (m) {
+    case ControlMode::pk2:
+        return "pk2";
+    case ControlMode::cauchy:
+        return "cauchy";
+    case ControlMode::mixed:
+        return "mixed";
+    }
+    return "unknown";
+}
+
+const char* to_string(VolumeQuench q) {
+    switch (q) {
+    case VolumeQuench::off:
+        return "off";
+    case VolumeQuench::first:
+        return "first";
+    case VolumeQuench::always:
+        return "always";
+    }
+    return "unknown";
+}
+
+std::optional<VolumeQuench> volume_quench_from_string(const std::string& s) {
+    for (auto q : {VolumeQuench::off, VolumeQuench::first, VolumeQuench::always})
+        if (s == to_string(q))
+            return q;
+    return std::nullopt;
+}
+
+std::optional<ControlMode> control_mode_from_string(const std::string& s) {
+    for (auto m : {ControlMode::pk2, ControlMode::cauchy, ControlMode::mixed})
+        if (s == to_string(m))
+            return m;
+    return std::nullopt;
+}
+
 std::vector<std::string> CellDynamicsParams::validate() const {
     std::vector<std::string> problems;
     auto say = [&](const char* name, double v, const char* req) {
@@ -34,6 +73,10 @@ std::vector<std::string> CellDynamicsParams::validate() const {
         say("cell mass W", mass_w, "> 0");
     if (!(std::isfinite(damping) && damping >= 0.0))
         say("cell damping", damping, ">= 0");
+    if (!(std::isfinite(volume_mass_w) && volume_mass_w >= 0.0))
+        say("volume cell mass", volume_mass_w, ">= 0 (0: the cell mass W)");
+    if (!(std::isfinite(volume_damping) && volume_damping >= 0.0))
+        say("volume damping", volume_damping, ">= 0");
     if (reference == ReferencePolicy::reset_every && reset_interval < 1)
         say("reference reset interval", static_cast<double>(reset_interval), ">= 1");
     return problems;
@@ -50,6 +93,11 @@ ParrinelloRahman::ParrinelloRahman(const CellDynamicsParams& params, const Mat3&
     throw_if_invalid(params_.validate());
     throw_if_invalid(Cell::validate(reference_cell));
     set_reference(reference_cell);
+    // Same mass, no drag, no quench: the plain kick, bit-identical to runs made before the
+    // isotropic mode had parameters of its own.
+    volume_mode_separate_ = volume_mass() != params_.mass_w || params_.volume_damping > 0.0 ||
+                            params_.volume_quench != VolumeQuench::off;
+    quench_armed_ = params_.volume_quench != VolumeQuench::off;
 }
 
 void ParrinelloRahman::set_reference(const Mat3& h0) {
@@ -63,22 +111,61 @@ void ParrinelloRahman::set_reference(const Mat3& h0) {
 
 Mat3 ParrinelloRahman::driving_force(const Cell& cell, const Mat3& stress) const {
     const Mat3& h = cell.h();
-    Mat3 deviatoric_target;
-    if (params_.reference == ReferencePolicy::current)
-        deviatoric_target = cell.volume() * (params_.applied_stress - p_a_ * Mat3::Identity());
-    else
-        deviatoric_target = h * sigma_pk2_ * h.transpose();
-    Mat3 force = cell.volume() * (stress - p_a_ * Mat3::Identity()) - deviatoric_target;
+    const double V = cell.volume();
+    Mat3 force;
+    if (params_.control == ControlMode::pk2) {
+        Mat3 deviatoric_target;
+        if (params_.reference == ReferencePolicy::current)
+            deviatoric_target = V * (params_.applied_stress - p_a_ * Mat3::Identity());
+        else
+            deviatoric_target = h * sigma_pk2_ * h.transpose();
+        force = V * (stress - p_a_ * Mat3::Identity()) - deviatoric_target;
+    } else {
+        force = V * (stress - params_.applied_stress);
+    }
     force(1, 0) = force(2, 0) = force(2, 1) = 0.0; // h stays upper-triangular: no rotation
+    if (params_.control == ControlMode::mixed) {
+        // Projection onto span{I, e_x e_y^T} (Frobenius): the mean of the diagonal drives
+        // the volume, sigma_xy - tau_a the tilt; the rest of the shape is held.
+        const double iso = force.trace() / 3.0;
+        const double xy = force(0, 1);
+        force = iso * Mat3::Identity();
+        force(0, 1) = xy;
+    }
     return force;
 }
 
+double ParrinelloRahman::volume_mass() const {
+    return params_.volume_mass_w > 0.0 ? params_.volume_mass_w : params_.mass_w;
+}
+
 void ParrinelloRahman::half_kick(Cell& cell, const Mat3& stress, double dt) {
-    if (params_.reference == ReferencePolicy::reset_every &&
+    if (params_.control == ControlMode::pk2 &&
+        params_.reference == ReferencePolicy::reset_every &&
         half_kicks_ % (2 * params_.reset_interval) == 0 && half_kicks_ > 0)
         set_reference(cell.h());
     ++half_kicks_;
-    Mat3 L = cell.velocity_gradient() + (0.5 * dt / params_.mass_w) * driving_force(cell, stress);
+    const Mat3 force = driving_force(cell, stress);
+    Mat3 L = cell.velocity_gradient();
+    if (volume_mode_separate_) {
+        // The isotropic mode e = tr L / 3 and the rest of L, each with its own mass.
+        const double force_iso = force.trace() / 3.0;
+        double e = L.trace() / 3.0;
+        Mat3 rest = L - e * Mat3::Identity();
+        rest += (0.5 * dt / params_.mass_w) * (force - force_iso * Mat3::Identity());
+        e += (0.5 * dt / volume_mass()) * force_iso;
+        if (params_.volume_damping > 0.0)
+            e *= std::exp(-0.5 * dt * params_.volume_damping);
+        if (quench_armed_ && e * force_iso < 0.0) {
+            quench_impulse_ -= volume_mass() * e;
+            e = 0.0;
+            if (params_.volume_quench == VolumeQuench::first)
+                quench_armed_ = false;
+        }
+        L = rest + e * Mat3::Identity();
+    } else {
+        L += (0.5 * dt / params_.mass_w) * force;
+    }
     if (params_.damping > 0.0)
         L *= std::exp(-0.5 * dt * params_.damping);
     if (!L.allFinite())
@@ -94,13 +181,19 @@ void ParrinelloRahman::on_lattice_reduction(const Mat3i& M) {
 }
 
 double ParrinelloRahman::cell_potential_energy(const Cell& cell) const {
+    // Under Cauchy and mixed control only the pressure has a potential, p_a V; the shear work
+    // V tau_a gamma_dot is no exact differential (V varies), so H is conserved for tau_a = 0.
+    if (params_.control != ControlMode::pk2)
+        return p_a_ * cell.volume();
     const Mat3& h = cell.h();
     return 0.5 * (sigma_pk2_ * h.transpose() * h).trace() + p_a_ * cell.volume();
 }
 
 double ParrinelloRahman::cell_kinetic_energy(const Cell& cell) const {
-    const Mat3& L = cell.velocity_gradient();
-    return 0.5 * params_.mass_w * L.squaredNorm(); // lower triangle is zero
+    const Mat3& L = cell.velocity_gradient(); // lower triangle is zero
+    const double e = L.trace() / 3.0;
+    const Mat3 rest = L - e * Mat3::Identity();
+    return 0.5 * params_.mass_w * rest.squaredNorm() + 0.5 * volume_mass() * 3.0 * e * e;
 }
 
 } // namespace flowarrest::sim

@@ -31,6 +31,11 @@ double shear_rate_invariant(const Mat3& L) {
     return std::sqrt(2.0 * dev.cwiseProduct(dev).sum());
 }
 
+double full_strain_rate(const Mat3& L) {
+    const Mat3 D = strain_rate_tensor(L);
+    return std::sqrt(2.0 * D.cwiseProduct(D).sum());
+}
+
 double volumetric_rate(const Mat3& L) { return L.trace(); }
 
 double packing_fraction(const Particles& p, const Cell& cell) {

@@ -24,6 +24,8 @@ StressInvariants stress_invariants(const Mat3& sigma);
 Mat3 strain_rate_tensor(const Mat3& L);
 // gamma_dot = sqrt(2 D':D'), D' the deviator of D: equals the shear rate in simple shear.
 double shear_rate_invariant(const Mat3& L);
+// sqrt(2 D:D), the volume rate included (sqrt(6) |e| for L = e I).
+double full_strain_rate(const Mat3& L);
 // Volumetric strain rate tr D (negative in compression).
 double volumetric_rate(const Mat3& L);
 

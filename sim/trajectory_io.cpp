@@ -132,6 +132,16 @@ double get_d(const H5::Group& g, const std::string& name, const std::string& pat
     g.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
     return v;
 }
+std::string get_s(const H5::Group& g, const std::string& name, const std::string& path) {
+    if (!g.attrExists(name))
+        throw IoError(path + ": checkpoint has no attribute " + name);
+    H5::Attribute a = g.openAttribute(name);
+    if (a.getTypeClass() != H5T_STRING)
+        throw IoError(path + ": checkpoint attribute " + name + " is not a string");
+    std::string v;
+    a.read(a.getStrType(), v);
+    return v;
+}
 long get_l(const H5::Group& g, const std::string& name, const std::string& path) {
     if (!g.attrExists(name))
         throw IoError(path + ": checkpoint has no attribute " + name);
@@ -200,6 +210,10 @@ void write_config(H5::Group& g, const RunConfig& c) {
     put_d(g, "cell_damping", c.cell_damping);
     put_l(g, "reference", static_cast<long>(c.reference));
     put_l(g, "reference_reset_interval", c.reference_reset_interval);
+    attr_string(g, "control", to_string(c.control)); // by name: enum order may change
+    put_d(g, "volume_mass_factor", c.volume_mass_factor);
+    put_d(g, "volume_damping", c.volume_damping);
+    attr_string(g, "volume_quench", to_string(c.volume_quench));
     put_d(g, "t_max", c.t_max);
     put_d(g, "hold_time", c.hold_time);
     put_d(g, "runaway_width_factor", c.runaway_width_factor);
@@ -208,6 +222,8 @@ void write_config(H5::Group& g, const RunConfig& c) {
     put_d(g, "mobile_gamma_dot", c.arrest.mobile_gamma_dot);
     put_d(g, "mobile_phi", c.arrest.mobile_phi);
     put_d(g, "sustain_time", c.arrest.sustain_time);
+    attr_string(g, "arrest_rate", to_string(c.arrest.rate));
+    attr_string(g, "arrest_criterion", to_string(c.arrest.criterion));
     put_l(g, "sampling", c.sampling == Sampling::linear ? 1 : 0);
     put_d(g, "samples_per_decade", c.samples_per_decade);
     put_d(g, "sample_interval", c.sample_interval);
@@ -244,6 +260,27 @@ RunConfig read_config(const H5::Group& g, const std::string& path) {
         throw IoError(path + ": checkpoint reference policy is invalid");
     c.reference = static_cast<ReferencePolicy>(ref);
     c.reference_reset_interval = get_l(g, "reference_reset_interval", path);
+    // Absent from run files written before the control modes existed: the PK2 control they
+    // all used, with a single cell mass and no volume drag or quench.
+    if (g.attrExists("control")) {
+        const std::string mode = get_s(g, "control", path);
+        const auto m = control_mode_from_string(mode);
+        if (!m)
+            throw IoError(path + ": checkpoint control mode '" + mode + "' is unknown");
+        c.control = *m;
+        c.volume_mass_factor = get_d(g, "volume_mass_factor", path);
+        c.volume_damping = get_d(g, "volume_damping", path);
+        const std::string quench = get_s(g, "volume_quench", path);
+        const auto q = volume_quench_from_string(quench);
+        if (!q)
+            throw IoError(path + ": checkpoint volume quench '" + quench + "' is unknown");
+        c.volume_quench = *q;
+    } else {
+        c.control = ControlMode::pk2;
+        c.volume_mass_factor = c.cell_mass_factor; // one mass for the whole cell
+        c.volume_damping = 0.0;
+        c.volume_quench = VolumeQuench::off;
+    }
     c.t_max = get_d(g, "t_max", path);
     c.hold_time = get_d(g, "hold_time", path);
     // Absent from run files written before the runaway criteria existed: their defaults.
@@ -255,6 +292,18 @@ RunConfig read_config(const H5::Group& g, const std::string& path) {
     c.arrest.mobile_gamma_dot = get_d(g, "mobile_gamma_dot", path);
     c.arrest.mobile_phi = get_d(g, "mobile_phi", path);
     c.arrest.sustain_time = get_d(g, "sustain_time", path);
+    // Absent from older run files: the PRL's deviatoric rate and first crossing.
+    if (g.attrExists("arrest_rate")) {
+        const auto rate = arrest_rate_from_string(get_s(g, "arrest_rate", path));
+        const auto criterion = arrest_criterion_from_string(get_s(g, "arrest_criterion", path));
+        if (!rate || !criterion)
+            throw IoError(path + ": checkpoint arrest rate or criterion is unknown");
+        c.arrest.rate = *rate;
+        c.arrest.criterion = *criterion;
+    } else {
+        c.arrest.rate = ArrestRate::deviatoric;
+        c.arrest.criterion = ArrestCriterion::first_crossing;
+    }
     c.sampling = get_l(g, "sampling", path) == 1 ? Sampling::linear : Sampling::logarithmic;
     c.samples_per_decade = get_d(g, "samples_per_decade", path);
     c.sample_interval = get_d(g, "sample_interval", path);
@@ -309,6 +358,7 @@ void write_checkpoint(H5::H5File& file, const ArrestRun& run) {
     put_l(g, "last_sort_step", st.last_sort_step);
     put_mat(g, "reference_cell", cp.reference_cell);
     put_l(g, "half_kicks", cp.half_kicks);
+    put_l(g, "quench_armed", cp.quench_armed ? 1 : 0);
     put_l(g, "detector_mobile", cp.detector.mobile ? 1 : 0);
     put_d(g, "detector_t_c", cp.detector.t_c);
     put_d(g, "detector_t_sustained", cp.detector.t_sustained);
@@ -402,6 +452,7 @@ void write_run_file(const std::string& path, const ArrestRun& run, const Paramet
             attr_long(res, "arrested", r.arrested ? 1 : 0);
             attr_double(res, "t_c", r.arrested ? r.t_c : r.t_end);
             attr_double(res, "t_c_sustained", r.t_c_sustained);
+            attr_double(res, "t_c_first_crossing", r.t_c_first_crossing);
             attr_double(res, "t_end", r.t_end);
             attr_string(res, "end", r.arrested ? "arrested" : r.runaway ? "runaway" : "t_max");
             attr_double(res, "t_max", r.t_max);
@@ -543,6 +594,8 @@ SavedRun read_checkpoint(const std::string& path) {
         st.last_sort_step = get_l(g, "last_sort_step", path);
         cp.reference_cell = get_mat(g, "reference_cell", path);
         cp.half_kicks = get_l(g, "half_kicks", path);
+        // Absent before the volume quench existed (then off, so never armed).
+        cp.quench_armed = g.attrExists("quench_armed") ? get_l(g, "quench_armed", path) != 0 : false;
         cp.detector.mobile = get_l(g, "detector_mobile", path) != 0;
         cp.detector.t_c = get_d(g, "detector_t_c", path);
         cp.detector.t_sustained = get_d(g, "detector_t_sustained", path);

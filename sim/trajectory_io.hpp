@@ -10,7 +10,7 @@
 //                             cauchy_stress, pk2_stress
 //   /parameters               one attribute per parameter, the seed, the program version
 //   /checkpoint               the full state and the configuration (see SavedRun)
-//   /result                   attrs arrested, t_c, t_c_sustained, t_end, t_max, steps, mu, phi,
+//   /result                   attrs arrested, t_c, t_c_sustained, t_c_first_crossing, t_end, t_max, steps, mu, phi,
 //                             Z, mu_window, wall_seconds, and the record fields mu_s, tau_a,
 //                             p_a, N, seed
 // Files are written to <path>.tmp and renamed, so a crash never leaves a partial file.

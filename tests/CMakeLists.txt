@@ -25,6 +25,9 @@ foreach(t collision conservation skewed_cell determinism stress_control checkpoi
     flowarrest_test(${t}_test physics/${t}_test.cpp)
     target_link_libraries(${t}_test PRIVATE flowarrest_test_support)
 endforeach()
+# The checkpoint test edits a run file to look like one written by an older version.
+target_include_directories(checkpoint_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(checkpoint_test PRIVATE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 
 # Statistics: the analysis library alone (it does not depend on the simulation).
 function(flowarrest_analysis_test name)

@@ -62,6 +62,11 @@ int lines(const std::string& s) {
 
 // A run of a few hundred steps: 100 spheres to t = 20.
 const std::string kQuick = "--n 100 --t-max 20 --mu-s 0.5 ";
+// The cell of the runs before the control modes (PK2 against the dilute cube, one mass, no
+// quench): its flows run away, which the runaway tests need.
+const std::string kLegacyPk2 =
+    "--control pk2 --cell-mass-factor 1 --volume-mass-factor 1 --volume-quench off "
+    "--arrest-rate deviatoric --arrest-criterion first_crossing ";
 
 } // namespace
 
@@ -83,6 +88,12 @@ TEST_F(SimulateCli, BadInputGivesOneLineExitTwoAndNoFile) {
     for (const std::string& args :
          {std::string("--mu-s -0.1"), std::string("--n 0"), std::string("--dt 0"),
           std::string("--p -1"), std::string("--width 1.5"), std::string("--reference sideways"),
+          std::string("--control sideways"), std::string("--volume-damping -1"),
+          std::string("--volume-damping nan"), std::string("--volume-mass-factor 0"),
+          std::string("--cell-mass-factor -1"), std::string("--cell-damping inf"),
+          std::string("--volume-quench maybe"), std::string("--arrest-rate shear"),
+          std::string("--arrest-criterion eventually"),
+          std::string("--arrest-criterion sustained --sustain-time 0"),
           std::string("--no-such-option 1"), "--scene " + unknown_key.string(),
           "--scene " + bad_value.string(), "--scene " + (dir_ / "missing.ini").string()}) {
         const Result r = run(kQuick + args + " --out " + out.string());
@@ -110,7 +121,8 @@ TEST_F(SimulateCli, RunawayFlowEndsCensoredWithAWarningAndCannotBeExtended) {
     // exit 0, a censored record with t_c < t_max, one warning line, a censored run file,
     // and --resume with a later t_max changes nothing.
     const fs::path h5 = dir_ / "runaway.h5";
-    const Result r = run("--n 200 --mu-s 1 --tau 4e-5 --t-max 1e4 --out " + h5.string());
+    const Result r = run("--n 200 --mu-s 1 --tau 4e-5 --t-max 1e4 " + kLegacyPk2 + "--out " +
+                         h5.string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("runaway flow"), std::string::npos) << r.err;
@@ -137,7 +149,8 @@ TEST_F(SimulateCli, StretchedCellEndsTheRunAndTheLimitIsValidated) {
     // Sheared from the dilute cube, the cell's singular-value ratio passes 1.2 early (measured:
     // at t = 276), while with the default limit 8 the same run reaches t_max = 3000; so with
     // --runaway-stretch 1.2 the run ends early as a runaway. A limit <= 1 is bad input.
-    const Result r = run("--n 200 --mu-s 1 --tau 2e-5 --t-max 3000 --runaway-stretch 1.2");
+    const Result r =
+        run("--n 200 --mu-s 1 --tau 2e-5 --t-max 3000 --runaway-stretch 1.2 " + kLegacyPk2);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("runaway flow"), std::string::npos) << r.err;
     const auto f = tab_fields(r.out);

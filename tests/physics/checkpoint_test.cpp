@@ -3,7 +3,9 @@
 
 #include "sim/arrest_run.hpp"
 #include "sim/trajectory_io.hpp"
+#include "support/scenes.hpp"
 
+#include <H5Cpp.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -32,8 +34,9 @@ template <class T> bool same_bits(const std::vector<T>& a, const std::vector<T>&
 
 } // namespace
 
-TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
-    const RunConfig config = small_frictional_run();
+namespace {
+// Saves `config` mid-way, resumes it from the file, and compares with an uninterrupted run.
+void expect_bit_identical_resume(const RunConfig& config) {
     ArrestRun whole(config);
     whole.advance();
 
@@ -46,6 +49,10 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
     const SavedRun saved = read_checkpoint(path.string());
     std::filesystem::remove(path);
     EXPECT_EQ(saved.config.seed, config.seed);
+    EXPECT_EQ(saved.config.control, config.control);
+    EXPECT_EQ(saved.config.volume_quench, config.volume_quench);
+    EXPECT_EQ(saved.config.volume_mass_factor, config.volume_mass_factor);
+    EXPECT_EQ(saved.config.volume_damping, config.volume_damping);
     ArrestRun resumed(saved.config, saved.checkpoint);
     resumed.advance();
 
@@ -71,6 +78,53 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
     }
     EXPECT_GT(a.rebuilds, 3);
     EXPECT_EQ(whole.result().mu, resumed.result().mu);
+}
+} // namespace
+
+TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
+    expect_bit_identical_resume(small_frictional_run());
+}
+
+TEST(Checkpoint, ResumeIsBitIdenticalInEveryControlMode) {
+    {
+        RunConfig legacy = small_frictional_run();
+        flowarrest::testing::use_legacy_pk2_cell(legacy);
+        SCOPED_TRACE("legacy pk2");
+        expect_bit_identical_resume(legacy);
+    }
+    for (auto mode : {ControlMode::pk2, ControlMode::cauchy, ControlMode::mixed}) {
+        RunConfig c = small_frictional_run();
+        c.control = mode;
+        c.volume_quench = VolumeQuench::first;
+        c.volume_mass_factor = 3.0;
+        c.volume_damping = 0.001;
+        SCOPED_TRACE(to_string(mode));
+        expect_bit_identical_resume(c);
+    }
+}
+
+TEST(Checkpoint, RunFilesWithoutAControlModeReadAsPk2) {
+    // Run files written before the control modes existed have no "control" attribute.
+    RunConfig c = small_frictional_run();
+    c.t_max = 20.0;
+    ArrestRun run(c);
+    run.advance();
+    const auto path = std::filesystem::temp_directory_path() / "flowarrest_old_file_test.h5";
+    write_run_file(path.string(), run, {}, "test");
+    {
+        H5::H5File f(path.string(), H5F_ACC_RDWR);
+        H5::Group g = f.openGroup("/checkpoint/config");
+        for (const char* name : {"control", "volume_mass_factor", "volume_damping",
+                                 "volume_quench", "arrest_rate", "arrest_criterion"})
+            g.removeAttr(name);
+    }
+    const SavedRun saved = read_checkpoint(path.string());
+    std::filesystem::remove(path);
+    EXPECT_EQ(saved.config.control, ControlMode::pk2);
+    EXPECT_EQ(saved.config.volume_quench, VolumeQuench::off);
+    EXPECT_EQ(saved.config.volume_mass_factor, saved.config.cell_mass_factor);
+    EXPECT_EQ(saved.config.arrest.rate, ArrestRate::deviatoric);
+    EXPECT_EQ(saved.config.arrest.criterion, ArrestCriterion::first_crossing);
 }
 
 TEST(Checkpoint, CensoredRunIsExtendedToALaterTmax) {

@@ -1,10 +1,14 @@
 // The paper's protocol at reduced size: a dilute start compressed by the applied pressure.
 #include "sim/arrest_run.hpp"
 
+#include "support/scenes.hpp"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 using namespace flowarrest::sim;
 
@@ -18,6 +22,7 @@ TEST(StressControl, DiluteFrictionalSystemCompressesToTheAppliedPressureAndArres
     c.t_max = 3e4;
     c.cell_damping = 0.01;
     c.seed = 7;
+    flowarrest::testing::use_legacy_pk2_cell(c);
     ArrestRun run(c);
     run.advance();
     const RunResult r = run.result();
@@ -56,6 +61,7 @@ TEST(StressControl, LowShearArrestsHighShearFlowsAndDensityIgnoresIt) {
         c.t_max = 6000.0;
         c.cell_damping = 0.01;
         c.seed = 5;
+        flowarrest::testing::use_legacy_pk2_cell(c);
         ArrestRun run(c);
         run.advance();
         return run.samples();
@@ -80,4 +86,109 @@ TEST(StressControl, LowShearArrestsHighShearFlowsAndDensityIgnoresIt) {
     EXPECT_NEAR(low_end.phi, high_end.phi, 0.02);
     EXPECT_LT(low_end.mu, 0.3);
     EXPECT_GT(high_end.mu, 0.3);
+}
+
+namespace {
+// Largest drop of phi below its running maximum once phi has first reached 0.5 (issue 9's
+// rebound criterion); 0 if phi never got there.
+double rebound_after_half(const std::vector<RunSample>& samples) {
+    double running_max = -1.0, worst = 0.0;
+    for (const auto& s : samples) {
+        if (running_max < 0.0 && s.phi < 0.5)
+            continue;
+        running_max = std::max(running_max, s.phi);
+        worst = std::max(worst, running_max - s.phi);
+    }
+    return worst;
+}
+
+RunConfig default_cell_run(double tau_over_p, double t_max, std::uint64_t seed) {
+    RunConfig c; // the default cell: mixed control, light shear mass, quenched volume
+    c.n = 300;
+    c.sim.contact.mu_s = 1.0;
+    c.tau_a = tau_over_p * c.p_a;
+    c.t_max = t_max;
+    c.seed = seed;
+    c.cell_mass_factor = 0.3;
+    c.arrest.gamma_dot_min = 1e-7; // the small scenes' threshold (docs/simulate.md)
+    c.sampling = Sampling::linear;
+    c.sample_interval = 10.0;
+    return c;
+}
+} // namespace
+
+TEST(StressControl, DefaultCellCollapsesWithoutRebound) {
+    // Issue 9: after phi first reaches 0.5 it never falls more than 0.005 below its running
+    // maximum. The same run without the volume quench rebounds (it is the quench that stops
+    // it), which also shows the criterion can fail.
+    RunConfig c = default_cell_run(0.1, 3000.0, 3);
+    c.hold_time = 500.0;
+    ArrestRun quenched(c);
+    quenched.advance();
+    c.volume_quench = VolumeQuench::off;
+    ArrestRun free_cell(c);
+    free_cell.advance();
+    const double with = rebound_after_half(quenched.samples());
+    const double without = rebound_after_half(free_cell.samples());
+    std::printf("rebound after phi = 0.5: quenched %.4f, without the quench %.4f\n", with, without);
+    EXPECT_LE(with, 0.005);
+    EXPECT_GT(without, 0.02);
+}
+
+TEST(StressControl, DefaultCellFlowsSteadilyAtTheAppliedStress) {
+    // Far above mu_c (tau_a = 0.5 p_a, mu_s = 1) the mixed cell reaches a steady shear flow:
+    // no runaway, no arrest, gamma_dot over the last half within a factor 2 of its median
+    // (N = 300 is noisier than the factor 1.5 asked at N = 1000), and the applied stress
+    // recovered by the time means of p and sigma_xy (docs/simulate.md has N = 1000).
+    ArrestRun run(default_cell_run(0.5, 8000.0, 4));
+    run.advance();
+    const RunResult r = run.result();
+    ASSERT_FALSE(r.runaway);
+    ASSERT_FALSE(r.arrested);
+    std::vector<double> rates;
+    double sxy = 0.0, p = 0.0;
+    for (const auto& s : run.samples())
+        if (s.t >= 4000.0) {
+            rates.push_back(s.gamma_dot);
+            sxy += s.cauchy(0, 1);
+            p += s.p;
+        }
+    std::sort(rates.begin(), rates.end());
+    const double median = rates[rates.size() / 2];
+    const double n = static_cast<double>(rates.size());
+    std::printf("flow: median gamma_dot %.3e, range %.3e..%.3e, <sxy>/tau_a %.4f, <p>/p_a "
+                "%.4f\n",
+                median, rates.front(), rates.back(), sxy / n / run.config().tau_a,
+                p / n / run.config().p_a);
+    EXPECT_GT(rates.front(), median / 2.0);
+    EXPECT_LT(rates.back(), median * 2.0);
+    // The cell balances p on average (no quench after the collapse, so no bias), and
+    // sigma_xy up to the inertia of the tilt: W dg/dt = V (sigma_xy - tau_a), and the flow
+    // still slows over this window (its relaxation time W / (V d sigma_xy / d gamma_dot) is
+    // thousands of tau0), which measured +10% at N = 300 and +3% at N = 1000.
+    EXPECT_NEAR(p / n, run.config().p_a, 0.05 * run.config().p_a);
+    EXPECT_NEAR(sxy / n, run.config().tau_a, 0.15 * run.config().tau_a);
+}
+
+TEST(StressControl, IsotropicLoadIsNotCalledArrestedWhileItStillCompacts) {
+    // Under mixed control and tau_a = 0 the deviatoric rate is |L_xy| alone, driven only by
+    // stress noise: read with the PRL's first crossing it called packings arrested that went
+    // on compacting (measured with a lighter cell: t_c = 956 at phi = 0.557, Z = 0.56). The
+    // default test (full rate, sustained 100 tau0) must find t_c only once the volume has
+    // stopped: phi at t_c within 0.002 of phi 1000 tau0 later. Threshold 3e-7: at N = 300
+    // the rate of an arrested packing hovers near 1e-7 (measured), the threshold of the
+    // N = 1000 scenes.
+    RunConfig c = default_cell_run(0.0, 6000.0, 3);
+    c.arrest.gamma_dot_min = 3e-7;
+    c.hold_time = 1000.0;
+    ArrestRun run(c);
+    run.advance();
+    const RunResult r = run.result();
+    ASSERT_TRUE(r.arrested);
+    const double phi_end = run.samples().back().phi;
+    std::printf("tau_a = 0: t_c %.0f (first crossing %.0f), phi at t_c %.5f, 1000 later %.5f\n",
+                r.t_c, r.t_c_first_crossing, r.phi, phi_end);
+    EXPECT_NEAR(r.phi, phi_end, 0.002);
+    EXPECT_GT(r.phi, 0.55);
+    EXPECT_GE(r.t_c, r.t_c_first_crossing);
 }

@@ -3,6 +3,8 @@
 #include "sim/arrest.hpp"
 #include "sim/arrest_run.hpp"
 
+#include "support/scenes.hpp"
+
 #include <gtest/gtest.h>
 
 using namespace flowarrest::sim;
@@ -79,6 +81,7 @@ TEST(ArrestRun, RunawayFlowEndsCensoredAndRefusesExtension) {
     c.sim.contact.mu_s = 1.0;
     c.tau_a = 4e-5;
     c.t_max = 1e4;
+    flowarrest::testing::use_legacy_pk2_cell(c); // the mixed default has steady flow instead
     ArrestRun run(c);
     run.advance();
     const RunResult r = run.result();

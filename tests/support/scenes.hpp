@@ -1,5 +1,6 @@
 #pragma once
 // Small reproducible scenes shared by the tests.
+#include "sim/arrest_run.hpp"
 #include "sim/cell.hpp"
 #include "sim/particles.hpp"
 #include "sim/simulation.hpp"
@@ -26,5 +27,20 @@ std::unique_ptr<sim::Simulation> make_dense(long n, double phi_final, std::uint6
 // Monodisperse FCC crystal, 4 k^3 spheres, nearest neighbours at `spacing` < D = 1, so that
 // all 12 contacts of every sphere are compressed; small deterministic velocities of size v.
 GasScene compressed_fcc(int k, double spacing, double v);
+
+// The cell every run used before the control modes: PK2 control against the dilute initial
+// cube, one cell mass W = N m l^2 for all six components, no quench, the PRL's arrest test
+// (deviatoric rate, first crossing) (for the tests of that
+// behaviour: runaway flows, the PK2 mapping of tau_a to mu).
+inline void use_legacy_pk2_cell(sim::RunConfig& c) {
+    c.control = sim::ControlMode::pk2;
+    c.reference = sim::ReferencePolicy::fixed;
+    c.cell_mass_factor = 1.0;
+    c.volume_mass_factor = 1.0;
+    c.volume_quench = sim::VolumeQuench::off;
+    c.volume_damping = 0.0;
+    c.arrest.rate = sim::ArrestRate::deviatoric;
+    c.arrest.criterion = sim::ArrestCriterion::first_crossing;
+}
 
 } // namespace flowarrest::testing
