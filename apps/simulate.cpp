@@ -73,17 +73,20 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
         "volume-mass-factor", po::value<double>(&c.volume_mass_factor)->default_value(1.0),
         "mass W_v of the isotropic (volume) cell mode, in units of N m l^2")(
         "volume-damping", po::value<double>(&c.volume_damping)->default_value(0.0),
-        "drag on the volume mode only, 1/tau0")(
+        "drag on the volume mode only, 1/tau0 (with --volume-quench first: once it has fired)")(
         "volume-quench", po::value<std::string>()->default_value("first"),
         "zero the volume rate when it opposes its driving force (FIRE power test): off, "
-        "first (the first time only: the collapse's rebound) or always")(
+        "first (the first --volume-quench-count overshoots: the collapse and its bounce) or "
+        "always")("volume-quench-count",
+                  po::value<long>(&c.volume_quench_count)->default_value(2),
+                  "overshoots quenched under --volume-quench first")(
         "reference", po::value<std::string>()->default_value("fixed"),
         "PK2 reference cell (control pk2): fixed, flip_consistent, reset_every, current")(
         "reference-reset", po::value<long>(&c.reference_reset_interval)->default_value(1000),
         "steps, for reset_every")("gamma-dot-min",
                                   po::value<double>(&c.arrest.gamma_dot_min)->default_value(1e-9),
                                   "arrest threshold (paper 1e-9)")(
-        "arrest-rate", po::value<std::string>()->default_value("full"),
+        "arrest-rate", po::value<std::string>()->default_value("deviatoric"),
         "strain rate the arrest test reads: full sqrt(2 D:D) or deviatoric sqrt(2 D':D')")(
         "arrest-criterion", po::value<std::string>()->default_value("sustained"),
         "sustained (t_c = start of the first --sustain-time below the threshold) or "
@@ -163,6 +166,7 @@ sim::ParameterList parameter_list(const sim::RunConfig& c) {
             {"volume_mass", f(sim::ArrestRun::volume_mass(c))},
             {"volume_damping", f(c.volume_damping)},
             {"volume_quench", sim::to_string(c.volume_quench)},
+            {"volume_quench_count", std::to_string(c.volume_quench_count)},
             {"t_max", f(c.t_max)},
             {"hold_time", f(c.hold_time)},
             {"runaway_width_factor", f(c.runaway_width_factor)},

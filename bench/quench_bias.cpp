@@ -1,13 +1,15 @@
-// quench_bias: the pressure bias the volume quench adds to a steadily flowing run.
-//   quench_bias MU_S TAU_OVER_P SEED CELL_MASS_FACTOR VOLUME_MASS_FACTOR T_MAX [N [QUENCH]]
+// quench_bias: the pressure bias the volume quench and the volume drag add to a flowing run.
+//   quench_bias MU_S TAU_OVER_P SEED CELL_MASS_FACTOR VOLUME_MASS_FACTOR T_MAX
+//               [N [QUENCH [VOLUME_DAMPING [QUENCH_COUNT]]]]
 // Runs the laptop scene (p_a = 1e-4, threshold 1e-7) under --control mixed with the quench
-// (QUENCH: first or always, default always) and, over the second half of the run, accounts for the momentum the quench removed from the
-// volume mode. The volume equation W_v de/dt = V (p - p_a) + quench jumps gives, over a span T,
-//   <V (p - p_a)> T = W_v (e_end - e_start) - (quench impulse),
-// so the quench shifts the mean pressure by -impulse / (<V> T) exactly; the noisy time
-// average of p itself (printed beside it) would need far longer runs to resolve that.
+// (QUENCH: first or always, default always) and the volume drag (1/tau0, default 0), and over
+// the second half of the run accounts for the momentum they removed from the volume mode. The
+// volume equation W_v de/dt = V (p - p_a) + quench jumps - drag gives, over a span T,
+//   <V (p - p_a)> T = W_v (e_end - e_start) + (impulse removed by quench and drag),
+// so they shift the mean pressure by -impulse / (<V> T) exactly; the noisy time average of p
+// itself (printed beside it) would need far longer runs to resolve that.
 // Prints one TSV line: mu_s tau_over_p seed arrested t_end p_bias_rel mu_bias mean_p_rel
-// mean_sxy_over_p_a.
+// mean_sxy_over_p_a end_term.
 #include "sim/arrest_run.hpp"
 #include "sim/observables.hpp"
 

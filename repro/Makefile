@@ -9,7 +9,8 @@ include $(ROOT)/repro/scales/$(SCALE).mk
 OUT := $(ROOT)/repro/out/$(SCALE)
 
 # run files: $(OUT)/runs/<friction>/<tau>/<seed>.tsv
-# SEEDS_<friction>, when set, replaces SEEDS for that friction.
+# SEEDS_<friction>, when set, replaces SEEDS for that friction. SIM_OPTIONS (optional) are
+# added to every simulate command, after the scene (so they override it).
 RUNS := $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(foreach s,$(or $(SEEDS_$(f)),$(SEEDS)),$(OUT)/runs/$(f)/$(t)/$(s).tsv)))
 RECORD_HEADER := mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s
 
@@ -18,13 +19,13 @@ all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.t
 runs: $(RUNS)
 
 # A run depends on its scene file and on a stamp holding the parameters it is run with
-# (scene path, N, t_max, mu_s): the stamp is rewritten only when they change (the scene's
+# (scene path, N, t_max, mu_s, SIM_OPTIONS): the stamp is rewritten only when they change (the scene's
 # content is a prerequisite of its own), so editing the scale file
 # (adding stresses or seeds, say) reruns only the runs whose parameters changed.
 define STAMP_RULE
 $(OUT)/runs/$(1)/parameters: FORCE
 	@mkdir -p $$(@D)
-	@printf 'scene=%s n=%s t_max=%s mu_s=%s\n' '$(SCENE)' '$(N)' '$(T_MAX)' '$(MU_S_$(1))' > $$@.new
+	@printf 'scene=%s n=%s t_max=%s mu_s=%s options=%s\n' '$(SCENE)' '$(N)' '$(T_MAX)' '$(MU_S_$(1))' '$(SIM_OPTIONS)' > $$@.new
 	@if cmp -s $$@.new $$@; then rm $$@.new; else mv $$@.new $$@; fi
 endef
 $(foreach f,$(FRICTIONS),$(eval $(call STAMP_RULE,$(f))))
@@ -33,7 +34,7 @@ define RUN_RULE
 $(OUT)/runs/$(1)/$(2)/%.tsv: $(OUT)/runs/$(1)/parameters $(SCENE)
 	@mkdir -p $$(@D)
 	$(BIN)/simulate --scene $(SCENE) --n $(N) --mu-s $(MU_S_$(1)) --tau $(2) --seed $$* \
-	    --t-max $(T_MAX) --out $$(@:.tsv=.h5) --timeseries $$(@:.tsv=.series.tsv) > $$@.tmp
+	    --t-max $(T_MAX) $(SIM_OPTIONS) --out $$(@:.tsv=.h5) --timeseries $$(@:.tsv=.series.tsv) > $$@.tmp
 	mv $$@.tmp $$@
 endef
 $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(eval $(call RUN_RULE,$(f),$(t)))))
@@ -76,8 +77,9 @@ $(OUT)/table.md: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
 	$(BIN)/tabulate --format markdown --out $@ $^
 
 # Fig. 2: gamma_dot(t) and phi(t) of seed 1 at every stress of one friction, with the scene's
-# arrest threshold (gamma-dot-min, else simulate's default 1e-9).
-THRESHOLD := $(or $(shell awk -F'[ =]+' '$$1 == "gamma-dot-min" { print $$2 }' $(SCENE)),1e-9)
+# arrest threshold (FIG2_THRESHOLD of the scale, else the scene's gamma-dot-min, else
+# simulate's default 1e-9).
+THRESHOLD := $(or $(FIG2_THRESHOLD),$(shell awk -F'[ =]+' '$$1 == "gamma-dot-min" { print $$2 }' $(SCENE)),1e-9)
 FIG2_SERIES := $(foreach t,$(TAUS_$(FIG2_FRICTION)),$(OUT)/runs/$(FIG2_FRICTION)/$(t)/1.tsv)
 $(OUT)/fig2.png: $(FIG2_SERIES) $(ROOT)/repro/plots/fig2.gp
 	gnuplot -e "files='$(FIG2_SERIES:.tsv=.series.tsv)'; out='$(OUT)/fig2'; threshold=$(THRESHOLD)" \

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The PRL's Fig. 2(a,b) at reduced size: one starting state (seed 1) of N = 500 spheres with
-# mu_s = 1 (data/scenes/small.ini) under four applied shear stresses, gamma_dot(t) and phi(t).
+# mu_s = 1 (data/scenes/small.ini, the default mixed cell) under four applied shear stresses,
+# gamma_dot(t) and phi(t).
 # Runs continue 3000 tau0 past t_c (--hold-time) to show the creep after arrest.
 # Writes docs/figures/fig2_reduced.png and the runs' TSV records to stdout. About 3 minutes.
 set -euo pipefail
@@ -9,7 +10,7 @@ bash "$root/scripts/build.sh" >&2
 bin="${FLOWARREST_BUILD_DIR:-$root/build}/bin"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-taus="0.5e-5 1.0e-5 1.6e-5 2.0e-5"
+taus="1e-5 2.5e-5 3.5e-5 5e-5"   # tau_a/p_a = 0.1, 0.25, 0.35, 0.5 (Cauchy ratios)
 pids=()
 for tau in $taus; do
     "$bin/simulate" --scene "$root/data/scenes/small.ini" --mu-s 1 --tau "$tau" --t-max 1e4 \

@@ -35,6 +35,9 @@ std::vector<std::string> RunConfig::validate() const {
         problems.push_back(must_be("volume_mass_factor", volume_mass_factor, "> 0"));
     if (!(std::isfinite(volume_damping) && volume_damping >= 0.0))
         problems.push_back(must_be("volume_damping", volume_damping, ">= 0"));
+    if (volume_quench_count < 1)
+        problems.push_back(
+            must_be("volume_quench_count", static_cast<double>(volume_quench_count), ">= 1"));
     if (!(std::isfinite(t_max) && t_max > 0.0))
         problems.push_back(must_be("t_max", t_max, "> 0"));
     if (!(std::isfinite(runaway_width_factor) && runaway_width_factor > 2.0))
@@ -84,6 +87,7 @@ CellDynamicsParams ArrestRun::cell_dynamics_params(const RunConfig& c) {
     cp.volume_mass_w = volume_mass(c);
     cp.volume_damping = c.volume_damping;
     cp.volume_quench = c.volume_quench;
+    cp.volume_quench_count = c.volume_quench_count;
     return cp;
 }
 
@@ -105,7 +109,7 @@ ArrestRun::ArrestRun(const RunConfig& config, const RunCheckpoint& cp)
     throw_if_invalid(config_.validate());
     auto driver =
         std::make_unique<ParrinelloRahman>(cell_dynamics_params(config_), cp.reference_cell);
-    driver->restore(cp.reference_cell, cp.half_kicks, cp.quench_armed);
+    driver->restore(cp.reference_cell, cp.half_kicks, cp.quench_remaining);
     driver_ = driver.get();
     solid_volume_ = solid_volume(cp.simulation.particles);
     sim_ = std::make_unique<Simulation>(cp.simulation, config_.sim, std::move(driver));
@@ -129,7 +133,7 @@ RunCheckpoint ArrestRun::checkpoint() const {
     cp.simulation = sim_->state();
     cp.reference_cell = driver_->reference_cell();
     cp.half_kicks = driver_->half_kicks();
-    cp.quench_armed = driver_->quench_armed();
+    cp.quench_remaining = driver_->quench_remaining();
     cp.detector = detector_.state();
     cp.samples = samples_;
     cp.mu_history.assign(mu_history_.begin(), mu_history_.end());

@@ -35,14 +35,16 @@ struct RunConfig {
     long reference_reset_interval = 1000;
     ControlMode control = ControlMode::mixed; // which cell components respond, and how
     double volume_mass_factor = 1.0;          // mass of the isotropic cell mode, units N m l^2
-    double volume_damping = 0.0;              // drag on the isotropic mode only, 1/tau0
+    double volume_damping = 0.0; // drag on the volume mode only (after the quench), 1/tau0
     VolumeQuench volume_quench = VolumeQuench::first; // FIRE power test on the volume mode
+    long volume_quench_count = 2; // overshoots quenched under first (the collapse and its bounce)
     double t_max = 2e5;     // tau0 (PRL: 1e7 steps of 0.02)
     double hold_time = 0.0; // tau0 to keep integrating after t_c (0: stop at t_c)
-    // Under mixed control gamma_dot is |L_xy| alone, which passes through zero when the shear
-    // reverses and ignores a volume still compacting: the arrest test reads the full rate and
-    // must hold for sustain_time (docs/simulate.md, "Arrest under mixed control").
-    ArrestParams arrest{.rate = ArrestRate::full, .criterion = ArrestCriterion::sustained};
+    // Under mixed control gamma_dot is |L_xy| alone, which passes through zero when the tilt
+    // reverses: below the threshold must hold for sustain_time (docs/simulate.md, "Arrest
+    // under mixed control"). The full rate would add the volume mode, which rings on after
+    // arrest above 1e-7 at N = 1000 (measured), so the deviatoric rate stays the default.
+    ArrestParams arrest{.rate = ArrestRate::deviatoric, .criterion = ArrestCriterion::sustained};
     Sampling sampling = Sampling::logarithmic;
     double samples_per_decade = 20.0; // logarithmic sampling, from t = 1 tau0
     double sample_interval = 100.0;   // linear sampling, tau0
@@ -85,7 +87,7 @@ struct RunCheckpoint {
     SimulationState simulation;
     Mat3 reference_cell = Mat3::Identity();
     long half_kicks = 0;
-    bool quench_armed = true; // the driver's volume quench can still fire
+    long quench_remaining = 0; // overshoots the driver's volume quench may still stop
     ArrestDetector::State detector;
     std::vector<RunSample> samples;
     std::vector<std::pair<double, double>> mu_history;

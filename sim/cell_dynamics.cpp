@@ -77,6 +77,8 @@ std::vector<std::string> CellDynamicsParams::validate() const {
         say("volume cell mass", volume_mass_w, ">= 0 (0: the cell mass W)");
     if (!(std::isfinite(volume_damping) && volume_damping >= 0.0))
         say("volume damping", volume_damping, ">= 0");
+    if (volume_quench_count < 1)
+        say("volume quench count", static_cast<double>(volume_quench_count), ">= 1");
     if (reference == ReferencePolicy::reset_every && reset_interval < 1)
         say("reference reset interval", static_cast<double>(reset_interval), ">= 1");
     return problems;
@@ -97,7 +99,10 @@ ParrinelloRahman::ParrinelloRahman(const CellDynamicsParams& params, const Mat3&
     // isotropic mode had parameters of its own.
     volume_mode_separate_ = volume_mass() != params_.mass_w || params_.volume_damping > 0.0 ||
                             params_.volume_quench != VolumeQuench::off;
-    quench_armed_ = params_.volume_quench != VolumeQuench::off;
+    quench_remaining_ = params_.volume_quench == VolumeQuench::off ? 0
+                        : params_.volume_quench == VolumeQuench::first
+                            ? params_.volume_quench_count
+                            : 1; // always: stays armed
 }
 
 void ParrinelloRahman::set_reference(const Mat3& h0) {
@@ -154,13 +159,20 @@ void ParrinelloRahman::half_kick(Cell& cell, const Mat3& stress, double dt) {
         Mat3 rest = L - e * Mat3::Identity();
         rest += (0.5 * dt / params_.mass_w) * (force - force_iso * Mat3::Identity());
         e += (0.5 * dt / volume_mass()) * force_iso;
-        if (params_.volume_damping > 0.0)
-            e *= std::exp(-0.5 * dt * params_.volume_damping);
-        if (quench_armed_ && e * force_iso < 0.0) {
+        // The drag waits for a first quench that is still armed: the free collapse stays
+        // free, the jammed packing's volume mode (which otherwise rings on) is damped.
+        const bool collapse_pending =
+            params_.volume_quench == VolumeQuench::first && quench_remaining_ > 0;
+        if (params_.volume_damping > 0.0 && !collapse_pending) {
+            const double damped = e * std::exp(-0.5 * dt * params_.volume_damping);
+            damping_impulse_ += volume_mass() * (damped - e);
+            e = damped;
+        }
+        if (quench_remaining_ > 0 && e * force_iso < 0.0) {
             quench_impulse_ -= volume_mass() * e;
             e = 0.0;
             if (params_.volume_quench == VolumeQuench::first)
-                quench_armed_ = false;
+                --quench_remaining_;
         }
         L = rest + e * Mat3::Identity();
     } else {

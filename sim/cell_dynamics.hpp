@@ -42,7 +42,8 @@ const char* to_string(ControlMode m);
 // When the volume mode is quenched (FIRE's power test, see CellDynamicsParams).
 enum class VolumeQuench {
     off,
-    first,  // the first time only: stops the rebound of the collapse, then the plain cell
+    first,  // the first volume_quench_count overshoots only (the collapse hitting the jammed
+            // packing and the bounce back), then the plain cell
     always, // every half kick (in flow it fires at every pressure fluctuation)
 };
 const char* to_string(VolumeQuench q);
@@ -62,9 +63,11 @@ struct CellDynamicsParams {
     // unbiased, while it governs the collapse from the dilute start and its rebound.
     double volume_mass_w = 0.0;  // mass of the isotropic mode; <= 0 would mean "= mass_w"
     double volume_damping = 0.0; // 1/time, >= 0: e *= exp(-volume_damping dt/2) per half kick
+                                 // (under VolumeQuench::first only once the quench has fired)
     // FIRE's power test on the volume: when the isotropic force and rate have opposite signs
     // (the cell moves against its driving force: it has overshot) the volume rate is zeroed.
     VolumeQuench volume_quench = VolumeQuench::off;
+    long volume_quench_count = 2; // overshoots quenched under VolumeQuench::first, >= 1
     std::vector<std::string> validate() const;
 
     // The PRL's tensor: S = p_a I + tau_a (e_x e_y^T + e_y e_x^T).
@@ -97,13 +100,17 @@ class ParrinelloRahman final : public CellDriver {
     // object was made (a diagnostic, not checkpointed). Over a span T it biases the mean
     // pressure by -quench_impulse / (mean V x T): bench/quench_bias measures that.
     double quench_impulse() const { return quench_impulse_; }
-    // Whether the quench can still fire (VolumeQuench::first: until it has fired once).
-    bool quench_armed() const { return quench_armed_; }
+    // The same for the volume drag: W_v x (the change of e the drag made), summed.
+    double damping_impulse() const { return damping_impulse_; }
+    // Whether the quench can still fire (VolumeQuench::first: until it has fired
+    // volume_quench_count times), and how many times it still may under first.
+    bool quench_armed() const { return quench_remaining_ > 0; }
+    long quench_remaining() const { return quench_remaining_; }
     // Continues from a checkpoint: the reference cell in use, the half kicks done, the quench.
-    void restore(const Mat3& reference_cell, long half_kicks, bool quench_armed = true) {
+    void restore(const Mat3& reference_cell, long half_kicks, long quench_remaining) {
         set_reference(reference_cell);
         half_kicks_ = half_kicks;
-        quench_armed_ = quench_armed && params_.volume_quench != VolumeQuench::off;
+        quench_remaining_ = params_.volume_quench == VolumeQuench::off ? 0 : quench_remaining;
     }
 
   private:
@@ -115,8 +122,9 @@ class ParrinelloRahman final : public CellDriver {
     Mat3 sigma_pk2_; // Sigma = V0 h0^-1 (S - p_a I) h0^-T
     long half_kicks_ = 0;
     bool volume_mode_separate_ = false;
-    bool quench_armed_ = false;
+    long quench_remaining_ = 0;
     double quench_impulse_ = 0.0;
+    double damping_impulse_ = 0.0;
 };
 
 } // namespace flowarrest::sim

@@ -214,6 +214,7 @@ void write_config(H5::Group& g, const RunConfig& c) {
     put_d(g, "volume_mass_factor", c.volume_mass_factor);
     put_d(g, "volume_damping", c.volume_damping);
     attr_string(g, "volume_quench", to_string(c.volume_quench));
+    put_l(g, "volume_quench_count", c.volume_quench_count);
     put_d(g, "t_max", c.t_max);
     put_d(g, "hold_time", c.hold_time);
     put_d(g, "runaway_width_factor", c.runaway_width_factor);
@@ -275,6 +276,9 @@ RunConfig read_config(const H5::Group& g, const std::string& path) {
         if (!q)
             throw IoError(path + ": checkpoint volume quench '" + quench + "' is unknown");
         c.volume_quench = *q;
+        c.volume_quench_count = g.attrExists("volume_quench_count")
+                                    ? get_l(g, "volume_quench_count", path)
+                                    : 1; // the first version quenched once
     } else {
         c.control = ControlMode::pk2;
         c.volume_mass_factor = c.cell_mass_factor; // one mass for the whole cell
@@ -358,7 +362,7 @@ void write_checkpoint(H5::H5File& file, const ArrestRun& run) {
     put_l(g, "last_sort_step", st.last_sort_step);
     put_mat(g, "reference_cell", cp.reference_cell);
     put_l(g, "half_kicks", cp.half_kicks);
-    put_l(g, "quench_armed", cp.quench_armed ? 1 : 0);
+    put_l(g, "quench_remaining", cp.quench_remaining);
     put_l(g, "detector_mobile", cp.detector.mobile ? 1 : 0);
     put_d(g, "detector_t_c", cp.detector.t_c);
     put_d(g, "detector_t_sustained", cp.detector.t_sustained);
@@ -595,7 +599,9 @@ SavedRun read_checkpoint(const std::string& path) {
         cp.reference_cell = get_mat(g, "reference_cell", path);
         cp.half_kicks = get_l(g, "half_kicks", path);
         // Absent before the volume quench existed (then off, so never armed).
-        cp.quench_armed = g.attrExists("quench_armed") ? get_l(g, "quench_armed", path) != 0 : false;
+        // Absent before the volume quench existed (then off: nothing left to quench).
+        cp.quench_remaining =
+            g.attrExists("quench_remaining") ? get_l(g, "quench_remaining", path) : 0;
         cp.detector.mobile = get_l(g, "detector_mobile", path) != 0;
         cp.detector.t_c = get_d(g, "detector_t_c", path);
         cp.detector.t_sustained = get_d(g, "detector_t_sustained", path);

@@ -1,20 +1,18 @@
-# SCALE=laptop: about 2 hours on 2 cores. N = 1000 (data/scenes/laptop.ini: METHOD's cell,
-# arrest threshold 1e-7), three frictions from 1e-3 to 1, 12 seeds (4 at mu_s = 0.065), stresses chosen from a first
-# pass at mu_s = 1 (arrested mu ~ 2.6-2.8 tau_a/p_a with the dilute reference cell; at
-# tau_a = 1.1e-5 4 of 12 arrested at mu = 0.28-0.33, at 1.25e-5 all ran away, so mu_c ~ 0.34)
-# and the PRL's mu_c at the other frictions. The largest stress per friction may flow.
+# SCALE=laptop: N = 1000 (data/scenes/laptop.ini: the default mixed cell, arrest threshold
+# 1e-7), three frictions from 1e-3 to 1. Stresses are applied ratios tau_a/p_a (Cauchy), chosen
+# around the mu_c the cell checks found (docs/simulate.md: at mu_s = 1, 4 of 4 seeds arrest at
+# 0.25 by t = 1e4) and the PRL's mu_c at the other frictions; the largest per friction may
+# flow. A first pass for issue 10 (12 seeds); the converged scale adds seeds near mu_c.
 N := 1000
 SCENE := $(ROOT)/data/scenes/laptop.ini
 T_MAX := 2e4
 SEEDS := $(shell seq 1 12)
-# Four at the intermediate friction, to keep the scale within about 2 hours on 2 cores.
-SEEDS_mid := $(shell seq 1 4)
 FRICTIONS := high low mid
 MU_S_low := 0.001
 MU_S_mid := 0.065
 MU_S_high := 1
-TAUS_low := 1.5e-6 2.5e-6 3.2e-6 3.7e-6 4.1e-6
-TAUS_mid := 4e-6 6e-6 7.5e-6 8.5e-6 9.2e-6
-TAUS_high := 5e-6 8e-6 9.5e-6 1.03e-5 1.1e-5 1.25e-5
+TAUS_low := 3e-6 5e-6 7e-6 8e-6 9e-6 1e-5 1.1e-5 1.3e-5
+TAUS_mid := 1e-5 1.5e-5 1.8e-5 2e-5 2.2e-5 2.4e-5 2.6e-5
+TAUS_high := 1.5e-5 2e-5 2.5e-5 2.8e-5 3e-5 3.2e-5 3.4e-5 3.7e-5
 FIG2_FRICTION := high
 RESAMPLES := 100000

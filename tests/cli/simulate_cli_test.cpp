@@ -65,7 +65,7 @@ const std::string kQuick = "--n 100 --t-max 20 --mu-s 0.5 ";
 // The cell of the runs before the control modes (PK2 against the dilute cube, one mass, no
 // quench): its flows run away, which the runaway tests need.
 const std::string kLegacyPk2 =
-    "--control pk2 --cell-mass-factor 1 --volume-mass-factor 1 --volume-quench off "
+    "--control pk2 --cell-mass-factor 1 --volume-mass-factor 1 --volume-quench off --volume-damping 0 "
     "--arrest-rate deviatoric --arrest-criterion first_crossing ";
 
 } // namespace
@@ -91,7 +91,7 @@ TEST_F(SimulateCli, BadInputGivesOneLineExitTwoAndNoFile) {
           std::string("--control sideways"), std::string("--volume-damping -1"),
           std::string("--volume-damping nan"), std::string("--volume-mass-factor 0"),
           std::string("--cell-mass-factor -1"), std::string("--cell-damping inf"),
-          std::string("--volume-quench maybe"), std::string("--arrest-rate shear"),
+          std::string("--volume-quench maybe"), std::string("--arrest-rate shear"), std::string("--volume-quench-count 0"),
           std::string("--arrest-criterion eventually"),
           std::string("--arrest-criterion sustained --sustain-time 0"),
           std::string("--no-such-option 1"), "--scene " + unknown_key.string(),

@@ -165,16 +165,16 @@ TEST(StressControl, DefaultCellFlowsSteadilyAtTheAppliedStress) {
     // The cell balances p on average (no quench after the collapse, so no bias), and
     // sigma_xy up to the inertia of the tilt: W dg/dt = V (sigma_xy - tau_a), and the flow
     // still slows over this window (its relaxation time W / (V d sigma_xy / d gamma_dot) is
-    // thousands of tau0), which measured +10% at N = 300 and +3% at N = 1000.
+    // thousands of tau0), which measured +10-14% at N = 300 and +3% at N = 1000.
     EXPECT_NEAR(p / n, run.config().p_a, 0.05 * run.config().p_a);
-    EXPECT_NEAR(sxy / n, run.config().tau_a, 0.15 * run.config().tau_a);
+    EXPECT_NEAR(sxy / n, run.config().tau_a, 0.2 * run.config().tau_a);
 }
 
 TEST(StressControl, IsotropicLoadIsNotCalledArrestedWhileItStillCompacts) {
     // Under mixed control and tau_a = 0 the deviatoric rate is |L_xy| alone, driven only by
     // stress noise: read with the PRL's first crossing it called packings arrested that went
     // on compacting (measured with a lighter cell: t_c = 956 at phi = 0.557, Z = 0.56). The
-    // default test (full rate, sustained 100 tau0) must find t_c only once the volume has
+    // default test (below the threshold for 100 tau0) must find t_c only once the volume has
     // stopped: phi at t_c within 0.002 of phi 1000 tau0 later. Threshold 3e-7: at N = 300
     // the rate of an arrested packing hovers near 1e-7 (measured), the threshold of the
     // N = 1000 scenes.

@@ -327,6 +327,7 @@ TEST(ControlModes, FirstQuenchFiresOnceAndAlwaysFiresEveryTime) {
         cp.mass_w = 100.0;
         cp.control = ControlMode::mixed;
         cp.volume_quench = mode;
+        cp.volume_quench_count = 1;
         ParrinelloRahman pr(cp, 10.0 * Mat3::Identity());
         Cell cell(10.0 * Mat3::Identity());
         const Mat3 compressing = -1e-3 * Mat3::Identity();
