@@ -43,9 +43,9 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
     d.add_options()("n", po::value<long>(&c.n)->default_value(1000),
                     "particles (paper: 10000; 1000 here for a first try)")(
         "mu-s", po::value<double>(&ct.mu_s)->default_value(1.0),
-        "Coulomb friction coefficient, >= 0")("tau",
-                                              po::value<double>(&c.tau_a)->default_value(0.0),
-                                              "applied shear stress tau_a, xy (Cauchy under mixed and cauchy control: mu = tau/p_a)")(
+        "Coulomb friction coefficient, >= 0")(
+        "tau", po::value<double>(&c.tau_a)->default_value(0.0),
+        "applied shear stress tau_a, xy (Cauchy under mixed and cauchy control: mu = tau/p_a)")(
         "p", po::value<double>(&c.p_a)->default_value(1e-4), "applied pressure p_a (paper 1e-4)")(
         "phi0", po::value<double>(&c.phi0)->default_value(0.05),
         "initial packing fraction (paper 0.05)")(
@@ -63,10 +63,10 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
         "torque-arm", po::value<std::string>()->default_value("radius"),
         "radius (LAMMPS) or contact_point")(
         "skin", po::value<double>(&c.sim.skin)->default_value(0.2), "neighbour skin")(
-        "cell-mass-factor", po::value<double>(&c.cell_mass_factor)->default_value(0.3),
-        "W of the shear (non-volume) cell modes, in units of N m l^2")("cell-damping",
-                                 po::value<double>(&c.cell_damping)->default_value(0.0),
-                                 "cell drag rate, 1/tau0")(
+        "cell-mass-factor", po::value<double>(&c.cell_mass_factor)->default_value(0.3, "0.3"),
+        "W of the shear (non-volume) cell modes, in units of N m l^2")(
+        "cell-damping", po::value<double>(&c.cell_damping)->default_value(0.0),
+        "cell drag rate, 1/tau0")(
         "control", po::value<std::string>()->default_value("mixed"),
         "stress control: pk2 (Parrinello-Rahman, PK2 deviator, see --reference), cauchy "
         "(all six components, Cauchy), mixed (volume on p, xy tilt on sigma_xy, shape held)")(
@@ -77,8 +77,7 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
         "volume-quench", po::value<std::string>()->default_value("first"),
         "zero the volume rate when it opposes its driving force (FIRE power test): off, "
         "first (the first --volume-quench-count overshoots: the collapse and its bounce) or "
-        "always")("volume-quench-count",
-                  po::value<long>(&c.volume_quench_count)->default_value(2),
+        "always")("volume-quench-count", po::value<long>(&c.volume_quench_count)->default_value(2),
                   "overshoots quenched under --volume-quench first")(
         "reference", po::value<std::string>()->default_value("fixed"),
         "PK2 reference cell (control pk2): fixed, flip_consistent, reset_every, current")(
@@ -387,11 +386,12 @@ int body(int argc, char** argv) {
     }
     const sim::RunResult r = run.result();
     if (r.runaway)
-        std::fprintf(stderr,
-                     "simulate: warning: runaway flow: at t = %.6g the cell became too thin or too "
-                     "stretched (--runaway-stretch) to continue (PK2 and full Cauchy control have "
-                     "no steady flow; --control mixed has); recorded as censored at t_c = %.6g < t_max\n",
-                     r.t_end, r.t_end);
+        std::fprintf(
+            stderr,
+            "simulate: warning: runaway flow: at t = %.6g the cell became too thin or too "
+            "stretched (--runaway-stretch) to continue (PK2 and full Cauchy control have "
+            "no steady flow; --control mixed has); recorded as censored at t_c = %.6g < t_max\n",
+            r.t_end, r.t_end);
 
     if (!out_path.empty())
         sim::write_run_file(out_path, run, parameter_list(config), kVersion);

@@ -7,9 +7,7 @@
 
 namespace flowarrest::sim {
 
-const char* to_string(ArrestRate r) {
-    return r == ArrestRate::full ? "full" : "deviatoric";
-}
+const char* to_string(ArrestRate r) { return r == ArrestRate::full ? "full" : "deviatoric"; }
 const char* to_string(ArrestCriterion c) {
     return c == ArrestCriterion::sustained ? "sustained" : "first_crossing";
 }

@@ -233,8 +233,8 @@ bool ArrestRun::advance(const std::function<bool()>& pause, long pause_check_ste
         s.step();
         const double t = s.time();
         const Mat3& L = s.cell().velocity_gradient();
-        const double rate = config_.arrest.rate == ArrestRate::full ? full_strain_rate(L)
-                                                                    : shear_rate_invariant(L);
+        const double rate =
+            config_.arrest.rate == ArrestRate::full ? full_strain_rate(L) : shear_rate_invariant(L);
         if (s.step_count() % config_.mu_every == 0) {
             mu_history_.emplace_back(t, stress_invariants(s.stress()).mu);
             // Under the sustained criterion t_c lies sustain_time in the past when it is

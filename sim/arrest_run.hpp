@@ -19,18 +19,18 @@ namespace flowarrest::sim {
 enum class Sampling { logarithmic, linear };
 
 struct RunConfig {
-    long n = 1000;                 // particles
-    double width = 0.1;            // polydispersity: diameters in [(1-w) d, (1+w) d]
-    double phi0 = 0.05;            // initial packing fraction (PRL)
-    std::uint64_t seed = 1;        // positions and diameters
-    SimulationParams sim;          // contact model, dt, skin, ...
-    double p_a = 1e-4;             // applied pressure, k_n/d (PRL)
-    double tau_a = 0.0;            // applied shear stress S_xy, k_n/d
+    long n = 1000;          // particles
+    double width = 0.1;     // polydispersity: diameters in [(1-w) d, (1+w) d]
+    double phi0 = 0.05;     // initial packing fraction (PRL)
+    std::uint64_t seed = 1; // positions and diameters
+    SimulationParams sim;   // contact model, dt, skin, ...
+    double p_a = 1e-4;      // applied pressure, k_n/d (PRL)
+    double tau_a = 0.0;     // applied shear stress S_xy, k_n/d
     // The cell (docs/simulate.md, "Choosing the stress control"): mixed control, a shear mass
-    // W = 0.3 N m l^2 and a volume mass W_v = N m l^2 quenched once, l = (N pi <D^3> /
+    // W = 0.3 N m l^2 and a volume mass W_v = N m l^2 quenched twice, l = (N pi <D^3> /
     // (6 x 0.6))^(1/3) the edge of the jammed cell.
-    double cell_mass_factor = 0.3; // W = factor N m l^2
-    double cell_damping = 0.0;     // 1/tau0
+    double cell_mass_factor = 0.3;                      // W = factor N m l^2
+    double cell_damping = 0.0;                          // 1/tau0
     ReferencePolicy reference = ReferencePolicy::fixed; // PK2 reference (control = pk2)
     long reference_reset_interval = 1000;
     ControlMode control = ControlMode::mixed; // which cell components respond, and how
@@ -38,8 +38,8 @@ struct RunConfig {
     double volume_damping = 0.0; // drag on the volume mode only (after the quench), 1/tau0
     VolumeQuench volume_quench = VolumeQuench::first; // FIRE power test on the volume mode
     long volume_quench_count = 2; // overshoots quenched under first (the collapse and its bounce)
-    double t_max = 2e5;     // tau0 (PRL: 1e7 steps of 0.02)
-    double hold_time = 0.0; // tau0 to keep integrating after t_c (0: stop at t_c)
+    double t_max = 2e5;           // tau0 (PRL: 1e7 steps of 0.02)
+    double hold_time = 0.0;       // tau0 to keep integrating after t_c (0: stop at t_c)
     // Under mixed control gamma_dot is |L_xy| alone, which passes through zero when the tilt
     // reverses: below the threshold must hold for sustain_time (docs/simulate.md, "Arrest
     // under mixed control"). The full rate would add the volume mode, which rings on after
@@ -70,11 +70,11 @@ struct RunSample {
 
 struct RunResult {
     bool arrested = false;
-    double t_c = 0;            // arrest time (valid when arrested)
-    double t_c_sustained = -1; // first t below threshold for sustain_time; -1 if not seen
+    double t_c = 0;                 // arrest time (valid when arrested)
+    double t_c_sustained = -1;      // first t below threshold for sustain_time; -1 if not seen
     double t_c_first_crossing = -1; // first t below threshold (the PRL's t_c); -1 if not seen
-    double t_end = 0;          // time reached
-    bool runaway = false;      // ended early, censored: the flowing cell became too thin
+    double t_end = 0;               // time reached
+    bool runaway = false;           // ended early, censored: the flowing cell became too thin
     double t_max = 0;
     long steps = 0;
     double mu = 0, phi = 0, Z = 0; // at arrest (mu: window mean) or at the end

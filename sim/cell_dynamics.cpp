@@ -99,10 +99,9 @@ ParrinelloRahman::ParrinelloRahman(const CellDynamicsParams& params, const Mat3&
     // isotropic mode had parameters of its own.
     volume_mode_separate_ = volume_mass() != params_.mass_w || params_.volume_damping > 0.0 ||
                             params_.volume_quench != VolumeQuench::off;
-    quench_remaining_ = params_.volume_quench == VolumeQuench::off ? 0
-                        : params_.volume_quench == VolumeQuench::first
-                            ? params_.volume_quench_count
-                            : 1; // always: stays armed
+    quench_remaining_ = params_.volume_quench == VolumeQuench::off     ? 0
+                        : params_.volume_quench == VolumeQuench::first ? params_.volume_quench_count
+                                                                       : 1; // always: stays armed
 }
 
 void ParrinelloRahman::set_reference(const Mat3& h0) {
@@ -145,8 +144,7 @@ double ParrinelloRahman::volume_mass() const {
 }
 
 void ParrinelloRahman::half_kick(Cell& cell, const Mat3& stress, double dt) {
-    if (params_.control == ControlMode::pk2 &&
-        params_.reference == ReferencePolicy::reset_every &&
+    if (params_.control == ControlMode::pk2 && params_.reference == ReferencePolicy::reset_every &&
         half_kicks_ % (2 * params_.reset_interval) == 0 && half_kicks_ > 0)
         set_reference(cell.h());
     ++half_kicks_;

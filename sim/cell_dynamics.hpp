@@ -56,7 +56,7 @@ struct CellDynamicsParams {
     double mass_w = 1.0;                // cell mass W (mass x length^2), > 0
     double damping = 0.0; // cell drag rate, 1/time, >= 0: L *= exp(-damping dt/2) per half kick
     ReferencePolicy reference = ReferencePolicy::fixed; // pk2 mode only
-    long reset_interval = 1000; // steps, for reset_every
+    long reset_interval = 1000;                         // steps, for reset_every
     ControlMode control = ControlMode::pk2;
     // The isotropic part of L, (tr L / 3) I, has its own mass, drag and quench: in steady flow
     // the volume rate averages to zero, so what acts on it alone leaves the flowing stress

@@ -10,9 +10,9 @@
 //                             cauchy_stress, pk2_stress
 //   /parameters               one attribute per parameter, the seed, the program version
 //   /checkpoint               the full state and the configuration (see SavedRun)
-//   /result                   attrs arrested, t_c, t_c_sustained, t_c_first_crossing, t_end, t_max, steps, mu, phi,
-//                             Z, mu_window, wall_seconds, and the record fields mu_s, tau_a,
-//                             p_a, N, seed
+//   /result                   attrs arrested, t_c, t_c_sustained, t_c_first_crossing, t_end,
+//                             t_max, steps, mu, phi, Z, mu_window, wall_seconds, end, and the
+//                             record fields mu_s, tau_a, p_a, N, seed
 // Files are written to <path>.tmp and renamed, so a crash never leaves a partial file.
 #include "sim/arrest_run.hpp"
 

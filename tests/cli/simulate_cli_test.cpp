@@ -64,9 +64,9 @@ int lines(const std::string& s) {
 const std::string kQuick = "--n 100 --t-max 20 --mu-s 0.5 ";
 // The cell of the runs before the control modes (PK2 against the dilute cube, one mass, no
 // quench): its flows run away, which the runaway tests need.
-const std::string kLegacyPk2 =
-    "--control pk2 --cell-mass-factor 1 --volume-mass-factor 1 --volume-quench off --volume-damping 0 "
-    "--arrest-rate deviatoric --arrest-criterion first_crossing ";
+const std::string kLegacyPk2 = "--control pk2 --cell-mass-factor 1 --volume-mass-factor 1 "
+                               "--volume-quench off --volume-damping 0 "
+                               "--arrest-rate deviatoric --arrest-criterion first_crossing ";
 
 } // namespace
 
@@ -85,17 +85,27 @@ TEST_F(SimulateCli, BadInputGivesOneLineExitTwoAndNoFile) {
     const fs::path out = dir_ / "run.h5";
     const fs::path unknown_key = file("unknown.ini", "n = 100\nbogus = 1\n");
     const fs::path bad_value = file("bad.ini", "n = many\n");
-    for (const std::string& args :
-         {std::string("--mu-s -0.1"), std::string("--n 0"), std::string("--dt 0"),
-          std::string("--p -1"), std::string("--width 1.5"), std::string("--reference sideways"),
-          std::string("--control sideways"), std::string("--volume-damping -1"),
-          std::string("--volume-damping nan"), std::string("--volume-mass-factor 0"),
-          std::string("--cell-mass-factor -1"), std::string("--cell-damping inf"),
-          std::string("--volume-quench maybe"), std::string("--arrest-rate shear"), std::string("--volume-quench-count 0"),
-          std::string("--arrest-criterion eventually"),
-          std::string("--arrest-criterion sustained --sustain-time 0"),
-          std::string("--no-such-option 1"), "--scene " + unknown_key.string(),
-          "--scene " + bad_value.string(), "--scene " + (dir_ / "missing.ini").string()}) {
+    for (const std::string& args : {std::string("--mu-s -0.1"),
+                                    std::string("--n 0"),
+                                    std::string("--dt 0"),
+                                    std::string("--p -1"),
+                                    std::string("--width 1.5"),
+                                    std::string("--reference sideways"),
+                                    std::string("--control sideways"),
+                                    std::string("--volume-damping -1"),
+                                    std::string("--volume-damping nan"),
+                                    std::string("--volume-mass-factor 0"),
+                                    std::string("--cell-mass-factor -1"),
+                                    std::string("--cell-damping inf"),
+                                    std::string("--volume-quench maybe"),
+                                    std::string("--arrest-rate shear"),
+                                    std::string("--volume-quench-count 0"),
+                                    std::string("--arrest-criterion eventually"),
+                                    std::string("--arrest-criterion sustained --sustain-time 0"),
+                                    std::string("--no-such-option 1"),
+                                    "--scene " + unknown_key.string(),
+                                    "--scene " + bad_value.string(),
+                                    "--scene " + (dir_ / "missing.ini").string()}) {
         const Result r = run(kQuick + args + " --out " + out.string());
         EXPECT_EQ(r.code, 2) << args << ": " << r.err;
         EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
@@ -121,8 +131,8 @@ TEST_F(SimulateCli, RunawayFlowEndsCensoredWithAWarningAndCannotBeExtended) {
     // exit 0, a censored record with t_c < t_max, one warning line, a censored run file,
     // and --resume with a later t_max changes nothing.
     const fs::path h5 = dir_ / "runaway.h5";
-    const Result r = run("--n 200 --mu-s 1 --tau 4e-5 --t-max 1e4 " + kLegacyPk2 + "--out " +
-                         h5.string());
+    const Result r =
+        run("--n 200 --mu-s 1 --tau 4e-5 --t-max 1e4 " + kLegacyPk2 + "--out " + h5.string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("runaway flow"), std::string::npos) << r.err;

@@ -1,9 +1,9 @@
 // A run saved mid-way to its HDF5 file and continued ends bit-identical to an uninterrupted run.
 #include "common/errors.hpp"
+#include "support/scenes.hpp"
 
 #include "sim/arrest_run.hpp"
 #include "sim/trajectory_io.hpp"
-#include "support/scenes.hpp"
 
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
@@ -114,8 +114,8 @@ TEST(Checkpoint, RunFilesWithoutAControlModeReadAsPk2) {
     {
         H5::H5File f(path.string(), H5F_ACC_RDWR);
         H5::Group g = f.openGroup("/checkpoint/config");
-        for (const char* name : {"control", "volume_mass_factor", "volume_damping",
-                                 "volume_quench", "arrest_rate", "arrest_criterion"})
+        for (const char* name : {"control", "volume_mass_factor", "volume_damping", "volume_quench",
+                                 "arrest_rate", "arrest_criterion"})
             g.removeAttr(name);
     }
     const SavedRun saved = read_checkpoint(path.string());

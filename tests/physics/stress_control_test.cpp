@@ -1,7 +1,7 @@
 // The paper's protocol at reduced size: a dilute start compressed by the applied pressure.
-#include "sim/arrest_run.hpp"
-
 #include "support/scenes.hpp"
+
+#include "sim/arrest_run.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,8 @@ using namespace flowarrest::sim;
 
 TEST(StressControl, DiluteFrictionalSystemCompressesToTheAppliedPressureAndArrests) {
     // tau_a = 0, mu_s = 1, N = 300 from phi = 0.05 at p_a = 1e-4 (with a weak cell drag, which
-    // lets gamma_dot reach the PRL's 1e-9 within t_max at this N: docs/simulate.md). Expected (PRL): phi near 0.59 at high friction, arrest.
+    // lets gamma_dot reach the PRL's 1e-9 within t_max at this N: docs/simulate.md). Expected
+    // (PRL): phi near 0.59 at high friction, arrest.
     RunConfig c;
     c.n = 300;
     c.sim.contact.mu_s = 1.0;

@@ -1,9 +1,8 @@
 #include "common/errors.hpp"
+#include "support/scenes.hpp"
 
 #include "sim/arrest.hpp"
 #include "sim/arrest_run.hpp"
-
-#include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
 
