@@ -41,10 +41,12 @@ int main(int argc, char** argv) {
         return 2;
     }
     c.volume_quench = *quench;
+    c.volume_damping = argc > 9 ? std::stod(argv[9]) : 0.0;
+    c.volume_quench_count = argc > 10 ? std::stol(argv[10]) : 2;
     c.arrest.gamma_dot_min = 1e-7;
     ArrestRun run(c);
     bool started = false;
-    double impulse0 = 0.0, e0 = 0.0, t0 = 0.0, v_dt = 0.0, p_dt = 0.0, sxy_dt = 0.0;
+    double damping0 = 0.0, impulse0 = 0.0, e0 = 0.0, t0 = 0.0, v_dt = 0.0, p_dt = 0.0, sxy_dt = 0.0;
     const long every = 100;
     const double span = every * c.sim.dt;
     run.advance(
@@ -53,6 +55,7 @@ int main(int argc, char** argv) {
             if (!started && s.time() >= 0.5 * c.t_max) {
                 started = true;
                 impulse0 = run.cell_driver().quench_impulse();
+                damping0 = run.cell_driver().damping_impulse();
                 e0 = s.cell().velocity_gradient().trace() / 3.0;
                 t0 = s.time();
             } else if (started) {
@@ -66,7 +69,9 @@ int main(int argc, char** argv) {
         every);
     const Simulation& s = run.simulation();
     const double T = s.time() - t0;
-    const double impulse = run.cell_driver().quench_impulse() - impulse0;
+    // Momentum the quench and the volume drag took out of the volume mode over the span.
+    const double impulse = run.cell_driver().quench_impulse() - impulse0 +
+                           run.cell_driver().damping_impulse() - damping0;
     const double e1 = s.cell().velocity_gradient().trace() / 3.0;
     const double w_v = run.cell_driver().volume_mass();
     // Bias of the mean pressure due to the quench alone, relative to p_a.
