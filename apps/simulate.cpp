@@ -65,6 +65,9 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
         "skin", po::value<double>(&c.sim.skin)->default_value(0.2), "neighbour skin")(
         "cell-mass-factor", po::value<double>(&c.cell_mass_factor)->default_value(0.3, "0.3"),
         "W of the shear (non-volume) cell modes, in units of N m l^2")(
+        "mass-reference-n", po::value<long>(&c.mass_reference_n)->default_value(1000),
+        "l in the cell masses' unit N m l^2 is the jammed edge of this many particles (masses "
+        "~ N, response times independent of N); 0 = this run's N (masses ~ N^(5/3))")(
         "cell-damping", po::value<double>(&c.cell_damping)->default_value(0.0),
         "cell drag rate, 1/tau0")(
         "control", po::value<std::string>()->default_value("mixed"),
@@ -157,6 +160,7 @@ sim::ParameterList parameter_list(const sim::RunConfig& c) {
             {"tau_a", f(c.tau_a)},
             {"cell_mass_factor", f(c.cell_mass_factor)},
             {"cell_mass", f(sim::ArrestRun::cell_mass(c))},
+            {"mass_reference_n", std::to_string(c.mass_reference_n)},
             {"cell_damping", f(c.cell_damping)},
             {"reference", sim::to_string(c.reference)},
             {"reference_reset_interval", std::to_string(c.reference_reset_interval)},

@@ -25,6 +25,8 @@ candidates=(
     "mixed_W0.1_first|--control mixed --cell-mass-factor 0.1 --volume-quench first --volume-quench-count 1 --volume-damping 0 --arrest-rate full --arrest-criterion sustained|0.25"
     "mixed_W0.3_first_damped|--control mixed --cell-mass-factor 0.3 --volume-quench first --volume-quench-count 1 --volume-damping 0.05 --arrest-rate full --arrest-criterion sustained|0.25"
     "default|--control mixed --cell-mass-factor 0.3 --volume-mass-factor 1 --volume-quench first --volume-quench-count 2 --volume-damping 0 --arrest-rate deviatoric --arrest-criterion sustained --sustain-time 100|0.25"
+    "mixed_Wv0.1|--control mixed --cell-mass-factor 0.3 --volume-mass-factor 0.1 --volume-quench first --volume-quench-count 2 --volume-damping 0 --arrest-rate deviatoric --arrest-criterion sustained --sustain-time 100|0.25"
+    "mixed_Wv0.01|--control mixed --cell-mass-factor 0.3 --volume-mass-factor 0.01 --volume-quench first --volume-quench-count 2 --volume-damping 0 --arrest-rate deviatoric --arrest-criterion sustained --sustain-time 100|0.25"
 )
 jobs_file="$work/jobs"
 : > "$jobs_file"
@@ -46,8 +48,9 @@ for c in "${candidates[@]}"; do
         w=$(sed -n 's/.*--cell-mass-factor \([^ ]*\).*/\1/p' <<< "$opts"); w=${w:-1}
         damp=$(sed -n 's/.*--volume-damping \([^ ]*\).*/\1/p' <<< "$opts"); damp=${damp:-0}
         count=$(sed -n 's/.*--volume-quench-count \([^ ]*\).*/\1/p' <<< "$opts"); count=${count:-2}
-        echo "$bin/quench_bias 1 0.5 1 $w 1 2e4 1000 $quench $damp $count > $work/$name.bias_mu1" >> "$jobs_file"
-        echo "$bin/quench_bias 0.001 0.3 1 $w 1 2e4 1000 $quench $damp $count > $work/$name.bias_mu0.001" >> "$jobs_file"
+        wv=$(sed -n 's/.*--volume-mass-factor \([^ ]*\).*/\1/p' <<< "$opts"); wv=${wv:-1}
+        echo "$bin/quench_bias 1 0.5 1 $w $wv 2e4 1000 $quench $damp $count > $work/$name.bias_mu1" >> "$jobs_file"
+        echo "$bin/quench_bias 0.001 0.3 1 $w $wv 2e4 1000 $quench $damp $count > $work/$name.bias_mu0.001" >> "$jobs_file"
     fi
 done
 # Skip what a previous call into the same OUT_DIR already produced (resumable).

@@ -31,6 +31,9 @@ std::vector<std::string> RunConfig::validate() const {
         problems.push_back(must_be("cell_mass_factor", cell_mass_factor, "> 0"));
     if (!(std::isfinite(cell_damping) && cell_damping >= 0.0))
         problems.push_back(must_be("cell_damping", cell_damping, ">= 0"));
+    if (mass_reference_n < 0)
+        problems.push_back(
+            must_be("mass_reference_n", static_cast<double>(mass_reference_n), ">= 0"));
     if (!(std::isfinite(volume_mass_factor) && volume_mass_factor > 0.0))
         problems.push_back(must_be("volume_mass_factor", volume_mass_factor, "> 0"));
     if (!(std::isfinite(volume_damping) && volume_damping >= 0.0))
@@ -59,11 +62,14 @@ std::vector<std::string> RunConfig::validate() const {
 }
 
 namespace {
-// METHOD.md 4.4: masses in units of N m l^2 with l the edge of the jammed cell (phi ~ 0.6), so
-// that a factor 1 responds on the acoustic crossing time of the sample.
+// METHOD.md 4.4: masses in units of N m l^2 with l the edge of the jammed cell (phi ~ 0.6) of
+// mass_reference_n particles (of N itself when that is 0: a factor 1 then responds on the
+// acoustic crossing time of the sample, which grows as N^(1/3)).
 double mass_in_cell_units(const RunConfig& c, double factor) {
     const double nd = static_cast<double>(c.n);
-    const double edge = std::cbrt(nd * std::numbers::pi / 6.0 * mean_cubed_diameter(c.width) / 0.6);
+    const double n_edge = c.mass_reference_n > 0 ? static_cast<double>(c.mass_reference_n) : nd;
+    const double edge =
+        std::cbrt(n_edge * std::numbers::pi / 6.0 * mean_cubed_diameter(c.width) / 0.6);
     return factor * nd * edge * edge;
 }
 } // namespace

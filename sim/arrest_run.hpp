@@ -38,6 +38,11 @@ struct RunConfig {
     double volume_damping = 0.0; // drag on the volume mode only (after the quench), 1/tau0
     VolumeQuench volume_quench = VolumeQuench::first; // FIRE power test on the volume mode
     long volume_quench_count = 2; // overshoots quenched under first (the collapse and its bounce)
+    // The length in the masses' unit N m l^2 is the jammed edge of this many particles, so the
+    // masses grow as N and the cell's response and damping times do not depend on N (LAMMPS
+    // fix nh: W = N kT / omega_p^2). 0: the run's own N, masses ~ N^(5/3), whose volume mode
+    // rings for > 4e4 tau0 at N = 1e4 (docs/simulate.md). At N = mass_reference_n the two agree.
+    long mass_reference_n = 1000;
     double t_max = 2e5;           // tau0 (PRL: 1e7 steps of 0.02)
     double hold_time = 0.0;       // tau0 to keep integrating after t_c (0: stop at t_c)
     // Under mixed control gamma_dot is |L_xy| alone, which passes through zero when the tilt

@@ -215,6 +215,7 @@ void write_config(H5::Group& g, const RunConfig& c) {
     put_d(g, "volume_damping", c.volume_damping);
     attr_string(g, "volume_quench", to_string(c.volume_quench));
     put_l(g, "volume_quench_count", c.volume_quench_count);
+    put_l(g, "mass_reference_n", c.mass_reference_n);
     put_d(g, "t_max", c.t_max);
     put_d(g, "hold_time", c.hold_time);
     put_d(g, "runaway_width_factor", c.runaway_width_factor);
@@ -285,12 +286,15 @@ RunConfig read_config(const H5::Group& g, const std::string& path) {
         c.volume_damping = 0.0;
         c.volume_quench = VolumeQuench::off;
     }
+    // Absent from run files written before it existed: masses from the run's own N.
+    c.mass_reference_n =
+        g.attrExists("mass_reference_n") ? get_l(g, "mass_reference_n", path) : 0;
     c.t_max = get_d(g, "t_max", path);
     c.hold_time = get_d(g, "hold_time", path);
     // Absent from run files written before the runaway criteria existed: their defaults.
-    if (g.nameExists("runaway_width_factor"))
+    if (g.attrExists("runaway_width_factor"))
         c.runaway_width_factor = get_d(g, "runaway_width_factor", path);
-    if (g.nameExists("runaway_stretch"))
+    if (g.attrExists("runaway_stretch"))
         c.runaway_stretch = get_d(g, "runaway_stretch", path);
     c.arrest.gamma_dot_min = get_d(g, "gamma_dot_min", path);
     c.arrest.mobile_gamma_dot = get_d(g, "mobile_gamma_dot", path);

@@ -95,6 +95,7 @@ TEST_F(SimulateCli, BadInputGivesOneLineExitTwoAndNoFile) {
                                     std::string("--volume-damping -1"),
                                     std::string("--volume-damping nan"),
                                     std::string("--volume-mass-factor 0"),
+                                    std::string("--mass-reference-n -1"),
                                     std::string("--cell-mass-factor -1"),
                                     std::string("--cell-damping inf"),
                                     std::string("--volume-quench maybe"),

@@ -53,6 +53,9 @@ void expect_bit_identical_resume(const RunConfig& config) {
     EXPECT_EQ(saved.config.volume_quench, config.volume_quench);
     EXPECT_EQ(saved.config.volume_mass_factor, config.volume_mass_factor);
     EXPECT_EQ(saved.config.volume_damping, config.volume_damping);
+    EXPECT_EQ(saved.config.mass_reference_n, config.mass_reference_n);
+    EXPECT_EQ(saved.config.runaway_width_factor, config.runaway_width_factor);
+    EXPECT_EQ(saved.config.runaway_stretch, config.runaway_stretch);
     ArrestRun resumed(saved.config, saved.checkpoint);
     resumed.advance();
 
@@ -98,6 +101,9 @@ TEST(Checkpoint, ResumeIsBitIdenticalInEveryControlMode) {
         c.volume_quench = VolumeQuench::first;
         c.volume_mass_factor = 3.0;
         c.volume_damping = 0.001;
+        c.mass_reference_n = 700; // neither the default nor the run's N
+        c.runaway_width_factor = 2.3; // not the defaults: they must be read back, not assumed
+        c.runaway_stretch = 9.0;
         SCOPED_TRACE(to_string(mode));
         expect_bit_identical_resume(c);
     }
@@ -115,7 +121,7 @@ TEST(Checkpoint, RunFilesWithoutAControlModeReadAsPk2) {
         H5::H5File f(path.string(), H5F_ACC_RDWR);
         H5::Group g = f.openGroup("/checkpoint/config");
         for (const char* name : {"control", "volume_mass_factor", "volume_damping", "volume_quench",
-                                 "arrest_rate", "arrest_criterion"})
+                                 "arrest_rate", "arrest_criterion", "mass_reference_n"})
             g.removeAttr(name);
     }
     const SavedRun saved = read_checkpoint(path.string());
@@ -123,6 +129,7 @@ TEST(Checkpoint, RunFilesWithoutAControlModeReadAsPk2) {
     EXPECT_EQ(saved.config.control, ControlMode::pk2);
     EXPECT_EQ(saved.config.volume_quench, VolumeQuench::off);
     EXPECT_EQ(saved.config.volume_mass_factor, saved.config.cell_mass_factor);
+    EXPECT_EQ(saved.config.mass_reference_n, 0); // the masses of the run's own N, as then
     EXPECT_EQ(saved.config.arrest.rate, ArrestRate::deviatoric);
     EXPECT_EQ(saved.config.arrest.criterion, ArrestCriterion::first_crossing);
 }

@@ -72,6 +72,28 @@ TEST(RunConfig, RunawayWidthFactorMustLeaveRoomForTheNeighbourList) {
     EXPECT_NE(problems[0].find("runaway_width_factor"), std::string::npos);
 }
 
+// The cell masses' unit N m l^2 (docs/simulate.md, "The cell masses against N"): with a
+// reference size the length is fixed and the masses grow as N exactly; with 0 it is the run's
+// own jammed edge, l ~ N^(1/3), and the masses grow as N^(5/3). At the reference size the two
+// must agree bit for bit (the default's runs at N = 1000 did not change with the option).
+TEST(RunConfig, CellMassesScaleWithNAgainstTheReferenceSize) {
+    RunConfig c;
+    c.n = 1000;
+    const double w1000 = ArrestRun::cell_mass(c), wv1000 = ArrestRun::volume_mass(c);
+    c.mass_reference_n = 0;
+    EXPECT_EQ(ArrestRun::cell_mass(c), w1000);
+    EXPECT_EQ(ArrestRun::volume_mass(c), wv1000);
+    c.n = 8000;
+    EXPECT_NEAR(ArrestRun::volume_mass(c) / wv1000, 32.0, 32.0 * 1e-12); // 8^(5/3)
+    c.mass_reference_n = 1000;
+    EXPECT_NEAR(ArrestRun::volume_mass(c) / wv1000, 8.0, 8.0 * 1e-12);
+    EXPECT_NEAR(ArrestRun::cell_mass(c) / w1000, 8.0, 8.0 * 1e-12);
+    c.mass_reference_n = -1;
+    const auto problems = c.validate();
+    ASSERT_EQ(problems.size(), 1u);
+    EXPECT_NE(problems[0].find("mass_reference_n"), std::string::npos);
+}
+
 TEST(ArrestRun, RunawayFlowEndsCensoredAndRefusesExtension) {
     // 200 spheres far above mu_c (tau_a = 0.4 p_a): the stress-controlled cell stretches
     // without bound; measured, the run ends as a runaway at t = 2113 of 1e4 (about 2 s).
