@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -376,6 +377,54 @@ DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double>
     }
     fit.message = os.str();
     return fit;
+}
+
+} // namespace flowarrest::analysis
+
+namespace flowarrest::analysis {
+
+DivergenceScreen screen_past_divergence(std::span<const double> mu, std::span<const double> tbar,
+                                        std::span<const double> arrested_fraction,
+                                        const DivergenceScreenOptions& options) {
+    const std::size_t n = mu.size();
+    std::vector<bool> out(n, false);
+    std::vector<std::string> why(n);
+    const bool fractions = arrested_fraction.size() == n;
+    for (std::size_t i = 0; i < n && fractions; ++i)
+        if (arrested_fraction[i] < options.min_arrested_fraction) {
+            out[i] = true;
+            char text[160];
+            std::snprintf(text, sizeof text,
+                          "%.0f%% of its runs arrested (< %.0f%%): the mean of the arrested "
+                          "runs says where the group is not",
+                          100.0 * arrested_fraction[i], 100.0 * options.min_arrested_fraction);
+            why[i] = text;
+        }
+    // The peak of tbar among the points left; every point at a larger ratio lies past it.
+    std::size_t peak = n;
+    for (std::size_t i = 0; i < n; ++i)
+        if (!out[i] && (peak == n || tbar[i] > tbar[peak]))
+            peak = i;
+    for (std::size_t i = 0; i < n && peak < n; ++i)
+        if (!out[i] && mu[i] > mu[peak]) {
+            out[i] = true;
+            char text[160];
+            std::snprintf(text, sizeof text,
+                          "tbar = %.6g falls below the largest, %.6g at mu = %.6g: past the "
+                          "divergence",
+                          tbar[i], tbar[peak], mu[peak]);
+            why[i] = text;
+        }
+    DivergenceScreen screen;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (out[i]) {
+            screen.excluded.push_back(i);
+            screen.reasons.push_back(why[i]);
+        } else {
+            screen.kept.push_back(i);
+        }
+    }
+    return screen;
 }
 
 } // namespace flowarrest::analysis

@@ -4,8 +4,10 @@
 // BOBYQA) followed by a Levenberg-Marquardt polish (GSL multifit_nlinear).
 #include "analysis/fit_status.hpp"
 
+#include <cstddef>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace flowarrest::analysis {
 
@@ -45,6 +47,24 @@ DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double>
                              std::span<const double> tbar_lo = {},
                              std::span<const double> tbar_hi = {},
                              const DivergenceOptions& options = {});
+
+// Points past the divergence (docs/statistics.md, "Points past the divergence"). Above mu_c
+// few runs arrest, and those that do arrest early, so the mean of the arrested runs falls
+// again; one such point makes the monotone model fit badly everywhere. A point is excluded
+//  - when fewer than min_arrested_fraction of its runs arrested (arrested_fraction given), or
+//  - when it lies above the ratio of the largest tbar of the points left (tbar falls past it).
+struct DivergenceScreenOptions {
+    double min_arrested_fraction = 0.5; // in [0, 1]; 0 turns the first test off
+};
+struct DivergenceScreen {
+    std::vector<std::size_t> kept;     // indices into the input, in input order
+    std::vector<std::size_t> excluded; // likewise
+    std::vector<std::string> reasons;  // one per excluded index
+};
+// arrested_fraction: empty, or one value in [0, 1] per point.
+DivergenceScreen screen_past_divergence(std::span<const double> mu, std::span<const double> tbar,
+                                        std::span<const double> arrested_fraction = {},
+                                        const DivergenceScreenOptions& options = {});
 
 // The model itself, for plotting and tests.
 double divergence_model(double mu, double mu_c, double alpha, double t0, double A);

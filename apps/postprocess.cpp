@@ -115,7 +115,14 @@ int body(int argc, char** argv) {
         "ignore the CI columns")("residuals", po::value<std::string>()->default_value("relative"),
                                  "relative (ln model - ln tbar, default) or linear (model - tbar)")(
         "fix-t0", po::value<double>(), "hold t0 at this value")(
-        "ci-level", po::value<double>()->default_value(0.95), "level of tbar_lo/tbar_hi");
+        "ci-level", po::value<double>()->default_value(0.95), "level of tbar_lo/tbar_hi")(
+        "keep-all", "fit every point, also those past the divergence (--min-arrested-fraction)")(
+        "min-arrested-fraction", po::value<double>()->default_value(0.5),
+        "leave out points where fewer runs than this fraction arrested (0 = off); points "
+        "above the ratio of the largest tbar are left out too")(
+        "runs-column", po::value<std::string>()->default_value("n"), "runs per point")(
+        "arrested-count-column", po::value<std::string>()->default_value("n_arrested"),
+        "arrested runs per point");
     po::options_description hidden;
     hidden.add_options()("files", po::value<std::vector<std::string>>(), "input files");
     po::positional_options_description positional;
@@ -177,8 +184,21 @@ int body(int argc, char** argv) {
             options.t0_value = vm["fix-t0"].as<double>();
         }
         options.confidence = vm["ci-level"].as<double>();
-        table = postprocess::powerlaw_command(load_table(files[0]), columns, options);
+        columns.runs = vm["runs-column"].as<std::string>();
+        columns.arrested = vm["arrested-count-column"].as<std::string>();
+        postprocess::PowerlawScreen screen;
+        screen.keep_all = vm.count("keep-all") > 0;
+        screen.options.min_arrested_fraction = vm["min-arrested-fraction"].as<double>();
+        if (!(screen.options.min_arrested_fraction >= 0.0 &&
+              screen.options.min_arrested_fraction <= 1.0))
+            throw ConfigError("--min-arrested-fraction must be in [0, 1] (got " +
+                              std::to_string(screen.options.min_arrested_fraction) + ")");
+        table = postprocess::powerlaw_command(load_table(files[0]), columns, options, screen);
         comment << " residuals=" << residuals;
+        if (screen.keep_all)
+            comment << " keep_all=1";
+        else
+            comment << " min_arrested_fraction=" << screen.options.min_arrested_fraction;
     } else {
         postprocess::SampleColumns columns;
         columns.time = vm["column"].as<std::string>();

@@ -258,7 +258,8 @@ OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
 }
 
 OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns& columns,
-                             const analysis::DivergenceOptions& options) {
+                             const analysis::DivergenceOptions& options,
+                             const PowerlawScreen& screen) {
     const auto& mu = table.column(columns.mu);
     const auto& tbar = table.column(columns.tbar);
     const bool intervals =
@@ -288,9 +289,41 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
         out.columns.push_back(columns.group);
     for (const char* c :
          {"n", "mu_c", "se_mu_c", "alpha", "se_alpha", "t0", "se_t0", "A", "se_A", "chi2",
-          "reduced_chi2", "dof", "residuals", "weighted", "status", "message"})
+          "reduced_chi2", "dof", "residuals", "weighted", "status", "message", "excluded"})
         out.columns.push_back(c);
-    for (const auto& [key, rows] : groups) {
+    const bool counts = table.find(columns.runs) >= 0 && table.find(columns.arrested) >= 0;
+    for (const auto& [key, all_rows] : groups) {
+        std::vector<std::size_t> rows = all_rows;
+        std::string excluded = "none";
+        if (!screen.keep_all) {
+            std::vector<double> m_all, y_all, fraction;
+            for (std::size_t i : all_rows) {
+                m_all.push_back(mu[i]);
+                y_all.push_back(tbar[i]);
+                if (counts) {
+                    const double runs = table.column(columns.runs)[i];
+                    const double arrested = table.column(columns.arrested)[i];
+                    fraction.push_back(runs > 0 && !analysis::Table::missing(arrested)
+                                           ? arrested / runs
+                                           : 0.0);
+                }
+            }
+            const auto s = analysis::screen_past_divergence(m_all, y_all, fraction, screen.options);
+            rows.clear();
+            for (std::size_t k : s.kept)
+                rows.push_back(all_rows[k]);
+            for (std::size_t k = 0; k < s.excluded.size(); ++k) {
+                const double m_out = m_all[s.excluded[k]];
+                std::fprintf(stderr,
+                             "postprocess: powerlaw: %s%s%.6g: left out mu = %.6g: %s "
+                             "(--keep-all fits it)\n",
+                             grouped ? columns.group.c_str() : "", grouped ? " = " : "",
+                             grouped ? key : 0.0, m_out, s.reasons[k].c_str());
+                char text[32];
+                std::snprintf(text, sizeof text, "%.6g", m_out);
+                excluded = (k == 0 ? std::string() : excluded + ",") + text;
+            }
+        }
         std::vector<double> m, y, lo, hi;
         for (std::size_t i : rows) {
             m.push_back(mu[i]);
@@ -312,7 +345,7 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
                 row.push_back(Undefined{});
             row.insert(row.end(),
                        {std::string(to_string(fit.residuals)), static_cast<long>(fit.weighted),
-                        std::string(to_string(fit.status)), fit.message});
+                        std::string(to_string(fit.status)), fit.message, excluded});
             out.rows.push_back(std::move(row));
             continue;
         }
@@ -324,7 +357,7 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
                     number_or_undefined(se, fit.se_A), fit.chi2,
                     number_or_undefined(fit.dof > 0, fit.reduced_chi2), static_cast<long>(fit.dof),
                     std::string(to_string(fit.residuals)), static_cast<long>(fit.weighted),
-                    std::string(to_string(fit.status)), fit.message});
+                    std::string(to_string(fit.status)), fit.message, excluded});
         out.rows.push_back(std::move(row));
     }
     return out;

@@ -45,9 +45,19 @@ OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
                              const BootstrapSettings& settings);
 struct PowerlawColumns {
     std::string mu = "mu", tbar = "tbar", lo = "tbar_lo", hi = "tbar_hi", group = "mu_s";
+    // Runs and arrested runs per point (ensemble's n, n_arrested), when present: the screen
+    // for points past the divergence uses their ratio.
+    std::string runs = "n", arrested = "n_arrested";
     bool use_intervals = true;
 };
+struct PowerlawScreen {
+    bool keep_all = false; // fit every point, past the divergence or not
+    analysis::DivergenceScreenOptions options;
+};
+// Points past the divergence are left out of each group's fit, with one line per point on
+// stderr, and listed in the column 'excluded'.
 OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns& columns,
-                             const analysis::DivergenceOptions& options);
+                             const analysis::DivergenceOptions& options,
+                             const PowerlawScreen& screen = {});
 
 } // namespace flowarrest::postprocess

@@ -141,3 +141,53 @@ TEST(DivergenceFit, BadInputIsNamed) {
     EXPECT_NE(d.status, FitStatus::ok);
     EXPECT_TRUE(std::isfinite(d.mu_c) && std::isfinite(d.alpha));
 }
+
+// Issue 15: one point past the divergence among twelve. Below mu_c the points are exact
+// (mu_c = 0.35, alpha = 1, t0 = 100, A = 20); above it the mean of the few arrested runs
+// falls again (here to a third of the largest tbar). The screen must leave out exactly that
+// point, and the fit of the rest recover the truth as an exact fit does (1e-6 relative).
+TEST(DivergenceScreen, APointPastTheDivergenceIsLeftOutAndTheRestFitTheTruth) {
+    std::vector<double> mu;
+    for (int k = 0; k < 11; ++k)
+        mu.push_back(0.1 + 0.0225 * k); // up to 0.325
+    auto p = exact_points(mu, 0.35, 1.0, 100.0, 20.0);
+    p.mu.push_back(0.37);
+    p.tbar.push_back(p.tbar[10] / 3.0);
+    const auto screen = screen_past_divergence(p.mu, p.tbar);
+    ASSERT_EQ(screen.excluded.size(), 1u);
+    EXPECT_EQ(screen.excluded[0], 11u);
+    EXPECT_NE(screen.reasons[0].find("past the divergence"), std::string::npos);
+    EXPECT_EQ(screen.kept.size(), 11u);
+    std::vector<double> m, y;
+    for (std::size_t i : screen.kept) {
+        m.push_back(p.mu[i]);
+        y.push_back(p.tbar[i]);
+    }
+    const auto fit = fit_divergence(m, y);
+    ASSERT_TRUE(fit.ok()) << fit.message;
+    EXPECT_LT(rel(fit.mu_c, 0.35), 1e-6);
+    EXPECT_LT(rel(fit.alpha, 1.0), 1e-6);
+    // With the point kept the same fit is far from the truth (what the screen is for).
+    const auto wrecked = fit_divergence(p.mu, p.tbar);
+    EXPECT_FALSE(wrecked.ok() && rel(wrecked.mu_c, 0.35) < 0.01) << wrecked.mu_c;
+}
+
+TEST(DivergenceScreen, FewArrestedRunsLeaveAPointOutAndMonotoneDataStay) {
+    const std::vector<double> mu{0.1, 0.2, 0.25, 0.3, 0.33};
+    const auto p = exact_points(mu, 0.35, 1.0, 100.0, 20.0);
+    // Monotone, no counts: nothing to leave out.
+    EXPECT_TRUE(screen_past_divergence(p.mu, p.tbar).excluded.empty());
+    // The top point had 3 of 10 runs arrest: out, by the fraction (its tbar is the largest).
+    const std::vector<double> fraction{1.0, 1.0, 1.0, 0.9, 0.3};
+    const auto s = screen_past_divergence(p.mu, p.tbar, fraction);
+    ASSERT_EQ(s.excluded.size(), 1u);
+    EXPECT_EQ(s.excluded[0], 4u);
+    EXPECT_NE(s.reasons[0].find("30%"), std::string::npos) << s.reasons[0];
+    // Exactly at the threshold stays in; 0 turns the test off.
+    DivergenceScreenOptions at_half{.min_arrested_fraction = 0.3};
+    EXPECT_TRUE(screen_past_divergence(p.mu, p.tbar, fraction, at_half).excluded.empty());
+    DivergenceScreenOptions off{.min_arrested_fraction = 0.0};
+    EXPECT_TRUE(screen_past_divergence(p.mu, p.tbar, fraction, off).excluded.empty());
+    // Empty input: nothing kept, nothing excluded, no crash.
+    EXPECT_TRUE(screen_past_divergence({}, {}).kept.empty());
+}

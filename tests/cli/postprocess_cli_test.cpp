@@ -195,6 +195,31 @@ TEST_F(PostprocessCli, ARunawayRunIsCensoredAtTheTimeItReached) {
     EXPECT_TRUE(seen) << r.out;
 }
 
+// Issue 15: a point past the divergence is left out of the fit, named on stderr and in the
+// 'excluded' column; --keep-all fits it; a fraction outside [0, 1] is a usage error.
+TEST_F(PostprocessCli, PowerlawLeavesOutPointsPastTheDivergence) {
+    std::ostringstream t;
+    t << "mu_s\tmu\ttbar\tn\tn_arrested\n";
+    for (int k = 0; k < 8; ++k) {
+        const double mu = 0.1 + 0.03 * k; // up to 0.31
+        t << "1\t" << mu << "\t" << 100.0 + 20.0 / (0.35 - mu) << "\t20\t20\n";
+    }
+    t << "1\t0.37\t150\t20\t4\n"; // few arrests, and tbar falls
+    const fs::path in = file("points.tsv", t.str());
+    const CommandResult p = run("powerlaw --unweighted " + in.string());
+    ASSERT_EQ(p.code, 0) << p.err;
+    EXPECT_NE(p.err.find("left out mu = 0.37"), std::string::npos) << p.err;
+    EXPECT_NE(p.out.find("\tok\t"), std::string::npos) << p.out;
+    EXPECT_NE(p.out.find("\t0.37\n"), std::string::npos) << p.out; // the excluded column
+    const CommandResult all = run("powerlaw --unweighted --keep-all " + in.string());
+    ASSERT_EQ(all.code, 0) << all.err;
+    EXPECT_EQ(all.err.find("left out"), std::string::npos) << all.err;
+    EXPECT_NE(all.out.find("\tnone\n"), std::string::npos) << all.out;
+    const CommandResult bad = run("powerlaw --min-arrested-fraction 2 " + in.string());
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("--min-arrested-fraction"), std::string::npos) << bad.err;
+}
+
 TEST_F(PostprocessCli, EnsemblePipesIntoPowerlaw) {
     // Synthetic simulate records: two frictions, six stresses each, 60 runs per stress with
     // log-normal t_c whose mean diverges at mu_c = 0.12 (mu_s 0.001) and 0.35 (mu_s 1).
