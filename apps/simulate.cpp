@@ -73,7 +73,7 @@ po::options_description options_of(sim::RunConfig& c, std::uint64_t& seed) {
         "control", po::value<std::string>()->default_value("mixed"),
         "stress control: pk2 (Parrinello-Rahman, PK2 deviator, see --reference), cauchy "
         "(all six components, Cauchy), mixed (volume on p, xy tilt on sigma_xy, shape held)")(
-        "volume-mass-factor", po::value<double>(&c.volume_mass_factor)->default_value(1.0),
+        "volume-mass-factor", po::value<double>(&c.volume_mass_factor)->default_value(0.01, "0.01"),
         "mass W_v of the isotropic (volume) cell mode, in units of N m l^2")(
         "volume-damping", po::value<double>(&c.volume_damping)->default_value(0.0),
         "drag on the volume mode only, 1/tau0 (with --volume-quench first: once it has fired)")(

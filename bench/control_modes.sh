@@ -27,6 +27,7 @@ candidates=(
     "default|--control mixed --cell-mass-factor 0.3 --volume-mass-factor 1 --volume-quench first --volume-quench-count 2 --volume-damping 0 --arrest-rate deviatoric --arrest-criterion sustained --sustain-time 100|0.25"
     "mixed_Wv0.1|--control mixed --cell-mass-factor 0.3 --volume-mass-factor 0.1 --volume-quench first --volume-quench-count 2 --volume-damping 0 --arrest-rate deviatoric --arrest-criterion sustained --sustain-time 100|0.25"
     "mixed_Wv0.01|--control mixed --cell-mass-factor 0.3 --volume-mass-factor 0.01 --volume-quench first --volume-quench-count 2 --volume-damping 0 --arrest-rate deviatoric --arrest-criterion sustained --sustain-time 100|0.25"
+    "mixed_Wv0.001|--control mixed --cell-mass-factor 0.3 --volume-mass-factor 0.001 --volume-quench first --volume-quench-count 2 --volume-damping 0 --arrest-rate deviatoric --arrest-criterion sustained --sustain-time 100|0.25"
 )
 jobs_file="$work/jobs"
 : > "$jobs_file"

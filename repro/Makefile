@@ -9,12 +9,14 @@ include $(ROOT)/repro/scales/$(SCALE).mk
 OUT := $(ROOT)/repro/out/$(SCALE)
 
 # run files: $(OUT)/runs/<friction>/<tau>/<seed>.tsv
-# SEEDS_<friction>, when set, replaces SEEDS for that friction. SIM_OPTIONS (optional) are
-# added to every simulate command, after the scene (so they override it).
-RUNS := $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(foreach s,$(or $(SEEDS_$(f)),$(SEEDS)),$(OUT)/runs/$(f)/$(t)/$(s).tsv)))
+# SEEDS_<friction>_<tau>, else SEEDS_<friction>, else SEEDS: the seeds of a stress (more near
+# mu_c). SIM_OPTIONS (optional) are added to every simulate command, after the scene (so they
+# override it).
+seeds_of = $(or $(SEEDS_$(1)_$(2)),$(SEEDS_$(1)),$(SEEDS))
+RUNS := $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(foreach s,$(call seeds_of,$(f),$(t)),$(OUT)/runs/$(f)/$(t)/$(s).tsv)))
 RECORD_HEADER := mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s
 
-.PHONY: all runs extend clean FORCE
+.PHONY: all runs extend clean FORCE print-runs slurm slurm-status
 all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
 runs: $(RUNS)
 
@@ -22,20 +24,28 @@ runs: $(RUNS)
 # (scene path, N, t_max, mu_s, SIM_OPTIONS): the stamp is rewritten only when they change (the scene's
 # content is a prerequisite of its own), so editing the scale file
 # (adding stresses or seeds, say) reruns only the runs whose parameters changed.
+# STAMPS_FROZEN=1 (the Slurm back end's listing, after `make stamps`): take the stamps as they
+# are, so that `make -n` lists only the runs that are really out of date.
+STAMPS := $(foreach f,$(FRICTIONS),$(OUT)/runs/$(f)/parameters)
 define STAMP_RULE
+ifeq ($(STAMPS_FROZEN),1)
+$(OUT)/runs/$(1)/parameters: ;
+else
 $(OUT)/runs/$(1)/parameters: FORCE
 	@mkdir -p $$(@D)
 	@printf 'scene=%s n=%s t_max=%s mu_s=%s options=%s\n' '$(SCENE)' '$(N)' '$(T_MAX)' '$(MU_S_$(1))' '$(SIM_OPTIONS)' > $$@.new
 	@if cmp -s $$@.new $$@; then rm $$@.new; else mv $$@.new $$@; fi
+endif
 endef
 $(foreach f,$(FRICTIONS),$(eval $(call STAMP_RULE,$(f))))
+.PHONY: stamps
+stamps: $(STAMPS)
 
+# One line per run (repro/run_one.sh: atomic record, resumes an interrupted run file, keeps
+# simulate's exit code); the Slurm back end runs exactly these lines, read from `make -n`.
 define RUN_RULE
 $(OUT)/runs/$(1)/$(2)/%.tsv: $(OUT)/runs/$(1)/parameters $(SCENE)
-	@mkdir -p $$(@D)
-	$(BIN)/simulate --scene $(SCENE) --n $(N) --mu-s $(MU_S_$(1)) --tau $(2) --seed $$* \
-	    --t-max $(T_MAX) $(SIM_OPTIONS) --out $$(@:.tsv=.h5) --timeseries $$(@:.tsv=.series.tsv) > $$@.tmp
-	mv $$@.tmp $$@
+	bash $(ROOT)/repro/run_one.sh $$@ $(OUT)/runs/$(1)/parameters $(SCENE) $(BIN) -- --scene $(SCENE) --n $(N) --mu-s $(MU_S_$(1)) --tau $(2) --seed $$* --t-max $(T_MAX) $(SIM_OPTIONS)
 endef
 $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(eval $(call RUN_RULE,$(f),$(t)))))
 
@@ -108,6 +118,14 @@ extend: $(RUNS)
 	        $(BIN)/simulate --resume $$b.h5 --t-max $(T_EXTEND) --timeseries $$b.series.tsv > $$f.tmp && mv $$f.tmp $$f; \
 	    fi'
 	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) SCALE=$(SCALE) all
+
+# The cluster back end (repro/slurm.sh; docs/reproduction.md, "On a cluster").
+slurm:
+	@bash $(ROOT)/repro/slurm.sh submit $(SCALE) $(OUT) $(BIN)
+slurm-status:
+	@bash $(ROOT)/repro/slurm.sh status $(SCALE) $(OUT) $(BIN)
+print-runs:
+	@printf '%s\n' $(RUNS)
 
 clean:
 	rm -rf $(OUT)

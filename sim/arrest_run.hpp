@@ -27,14 +27,14 @@ struct RunConfig {
     double p_a = 1e-4;      // applied pressure, k_n/d (PRL)
     double tau_a = 0.0;     // applied shear stress S_xy, k_n/d
     // The cell (docs/simulate.md, "Choosing the stress control"): mixed control, a shear mass
-    // W = 0.3 N m l^2 and a volume mass W_v = N m l^2 quenched twice, l = (N pi <D^3> /
+    // W = 0.3 N m l^2 and a volume mass W_v = 0.01 N m l^2 quenched twice, l = (N pi <D^3> /
     // (6 x 0.6))^(1/3) the edge of the jammed cell.
     double cell_mass_factor = 0.3;                      // W = factor N m l^2
     double cell_damping = 0.0;                          // 1/tau0
     ReferencePolicy reference = ReferencePolicy::fixed; // PK2 reference (control = pk2)
     long reference_reset_interval = 1000;
     ControlMode control = ControlMode::mixed; // which cell components respond, and how
-    double volume_mass_factor = 1.0;          // mass of the isotropic cell mode, units N m l^2
+    double volume_mass_factor = 0.01;         // mass of the isotropic cell mode, units N m l^2
     double volume_damping = 0.0; // drag on the volume mode only (after the quench), 1/tau0
     VolumeQuench volume_quench = VolumeQuench::first; // FIRE power test on the volume mode
     long volume_quench_count = 2; // overshoots quenched under first (the collapse and its bounce)

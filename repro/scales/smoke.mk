@@ -1,13 +1,14 @@
 # SCALE=smoke: checks that every figure and the table are produced (minutes on 2 cores).
 # Stresses are applied ratios tau_a/p_a (the default mixed control holds the Cauchy shear
 # stress): up to 0.3 at mu_s = 1 and 0.1 at mu_s = 0.001, below the PRL's mu_c. At N = 150 an
-# arrested packing's strain rate hovers near 1e-7 (docs/simulate.md, "The noise floor after
-# arrest"), so the threshold is 3e-7 here.
+# arrested packing's strain rate hovers at 0.7-1.7e-7 (docs/simulate.md, "The noise floor after
+# arrest"), so the threshold is 5e-7 here. Four seeds at N = 150 do not resolve a divergence:
+# the table's fits come out degenerate or undetermined, which is what the data say.
 N := 150
 SCENE := $(ROOT)/data/scenes/small.ini
 T_MAX := 6000
-SIM_OPTIONS := --gamma-dot-min 3e-7
-FIG2_THRESHOLD := 3e-7
+SIM_OPTIONS := --gamma-dot-min 5e-7
+FIG2_THRESHOLD := 5e-7
 SEEDS := 1 2 3 4
 FRICTIONS := low high
 MU_S_low := 0.001

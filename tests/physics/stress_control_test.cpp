@@ -120,20 +120,27 @@ RunConfig default_cell_run(double tau_over_p, double t_max, std::uint64_t seed) 
 
 TEST(StressControl, DefaultCellCollapsesWithoutRebound) {
     // Issue 9: after phi first reaches 0.5 it never falls more than 0.005 below its running
-    // maximum. The same run without the volume quench rebounds (it is the quench that stops
-    // it), which also shows the criterion can fail.
+    // maximum. The heavy volume cell of the earlier default (W_v = N m l^2) without the
+    // quench rebounds, which shows the criterion can fail; the light default volume
+    // (0.01 N m l^2) does not rebound even unquenched (docs/simulate.md).
     RunConfig c = default_cell_run(0.1, 3000.0, 3);
     c.hold_time = 500.0;
     ArrestRun quenched(c);
     quenched.advance();
     c.volume_quench = VolumeQuench::off;
-    ArrestRun free_cell(c);
-    free_cell.advance();
+    ArrestRun light_free(c);
+    light_free.advance();
+    c.volume_mass_factor = 1.0;
+    ArrestRun heavy_free(c);
+    heavy_free.advance();
     const double with = rebound_after_half(quenched.samples());
-    const double without = rebound_after_half(free_cell.samples());
-    std::printf("rebound after phi = 0.5: quenched %.4f, without the quench %.4f\n", with, without);
+    const double light = rebound_after_half(light_free.samples());
+    const double heavy = rebound_after_half(heavy_free.samples());
+    std::printf("rebound after phi = 0.5: default %.4f, unquenched %.4f, heavy unquenched %.4f\n",
+                with, light, heavy);
     EXPECT_LE(with, 0.005);
-    EXPECT_GT(without, 0.02);
+    EXPECT_LE(light, 0.005);
+    EXPECT_GT(heavy, 0.02);
 }
 
 TEST(StressControl, DefaultCellFlowsSteadilyAtTheAppliedStress) {
