@@ -162,7 +162,9 @@ awk -F'\t' 'NR > 1 && ($3 + $4 + $5 + $6 + $7) > 0 { bad = 1 } END { exit bad }'
 strip_wall() { grep -v '^#' "$1" | awk -F'\t' 'BEGIN { OFS = "\t" } { NF--; print }'; }
 diff <(strip_wall "$plain/runs.tsv") <(strip_wall "$cluster/runs.tsv") > "$work/runs.diff" ||
     fail "records differ (see $work/runs.diff)"
-for f in ensemble.tsv powerlaw.tsv table.tsv table.md groups.tsv; do
+diff <(strip_wall "$plain/groups.tsv") <(strip_wall "$cluster/groups.tsv") > /dev/null ||
+    fail "groups.tsv differs (beyond the mean wall time) between plain make and slurm"
+for f in ensemble.tsv powerlaw.tsv table.tsv table.md; do
     diff <(grep -v '^#' "$plain/$f") <(grep -v '^#' "$cluster/$f") > /dev/null ||
         fail "$f differs between plain make and slurm"
 done
