@@ -15,6 +15,14 @@ set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
 
 option(FLOWARREST_WERROR "Treat warnings as errors (CI)" OFF)
 option(FLOWARREST_NATIVE "Optimise for the build machine (-march=native)" ON)
+# -DFLOWARREST_SANITIZE=address,undefined (any list -fsanitize= accepts): every target is
+# built and linked with it; UBSan reports are fatal so that a test fails on one.
+set(FLOWARREST_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined (empty: none)")
+if(FLOWARREST_SANITIZE)
+    add_compile_options(-fsanitize=${FLOWARREST_SANITIZE} -fno-omit-frame-pointer
+                        -fno-sanitize-recover=all)
+    add_link_options(-fsanitize=${FLOWARREST_SANITIZE})
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

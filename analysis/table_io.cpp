@@ -73,11 +73,11 @@ const std::vector<double>& Table::column(const std::string& name) const {
         std::string have;
         for (const auto& n : columns)
             have += (have.empty() ? "" : ", ") + n;
-        throw IoError(source + ": no column '" + name + "' (columns: " + have + ")");
+        throw InputError(source + ": no column '" + name + "' (columns: " + have + ")");
     }
     const auto k = static_cast<std::size_t>(c);
     if (first_bad_row[k] >= 0)
-        throw IoError(source + ":" +
+        throw InputError(source + ":" +
                       std::to_string(lines[static_cast<std::size_t>(first_bad_row[k])]) +
                       ": column '" + name + "': '" + first_bad_text[k] + "' is not a number");
     return values[k];
@@ -138,7 +138,7 @@ Table read_table(std::istream& in, const std::string& source) {
         }
         first_content = false;
         if (fields.size() != table.columns.size())
-            throw IoError(source + ":" + std::to_string(line_number) + ": " +
+            throw InputError(source + ":" + std::to_string(line_number) + ": " +
                           std::to_string(fields.size()) + " fields, expected " +
                           std::to_string(table.columns.size()));
         for (std::size_t c = 0; c < fields.size(); ++c) {
@@ -152,16 +152,16 @@ Table read_table(std::istream& in, const std::string& source) {
                 }
                 v = 0.0;
             } else if (!std::isfinite(v))
-                throw IoError(source + ":" + std::to_string(line_number) + ": column '" +
+                throw InputError(source + ":" + std::to_string(line_number) + ": column '" +
                               table.columns[c] + "': " + fields[c] + " is not finite");
             table.values[c].push_back(v);
         }
         table.lines.push_back(line_number);
     }
     if (in.bad())
-        throw IoError(source + ": read error");
+        throw InputError(source + ": read error");
     if (table.rows() == 0)
-        throw IoError(source + ": no data rows");
+        throw InputError(source + ": no data rows");
     return table;
 }
 
@@ -170,7 +170,7 @@ Table read_table_file(const std::string& path) {
         return read_table(std::cin, "-");
     std::ifstream in(path);
     if (!in)
-        throw IoError(path + ": cannot open for reading");
+        throw InputError(path + ": cannot open for reading");
     return read_table(in, path);
 }
 

@@ -70,6 +70,9 @@ int run_main(const std::string& program, int (*body)(int, char**), int argc, cha
     } catch (const ConfigError& e) {
         print_error(program, e.what());
         return kExitUsage;
+    } catch (const InputError& e) { // bad input file: like a bad option
+        print_error(program, e.what());
+        return kExitUsage;
     } catch (const IoError& e) {
         print_error(program, e.what());
         return kExitRuntime;

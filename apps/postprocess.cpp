@@ -33,7 +33,8 @@ Subcommands over tables:
 Censoring: a column 'arrested' (1 = arrested at t, 0 = still flowing at t) wherever present,
 or --t-max T (times >= T are censored at T). Output: TSV with one header line (--json for
 JSON); numbers read back exactly; NA marks an undefined value.
-Exit codes: 0 success, 2 usage error, 1 bad input or failed fit.
+Exit codes: 0 success, 2 usage error or bad input (a file that cannot be read, is
+malformed or holds a bad value), 1 failed fit or failed write.
 )";
 
 // A text table, or simulate's HDF5 run file as a one-row table of its record.

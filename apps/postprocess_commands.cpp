@@ -46,7 +46,7 @@ Sample extract_sample(const analysis::Table& table, const SampleColumns& columns
         if (flags) {
             const double f = (*flags)[i];
             if (f != 0.0 && f != 1.0)
-                throw IoError(line_of(table, i) + ": column '" + arrested_name +
+                throw InputError(line_of(table, i) + ": column '" + arrested_name +
                               "' must be 0 or 1 (got " + cli::format_number(f) + ")");
             arrested = f == 1.0;
         }
@@ -60,9 +60,9 @@ Sample extract_sample(const analysis::Table& table, const SampleColumns& columns
             arrested = false;
         }
         if (analysis::Table::missing(v))
-            throw IoError(line_of(table, i) + ": column '" + time + "': missing value (NA)");
+            throw InputError(line_of(table, i) + ": column '" + time + "': missing value (NA)");
         if (!(v > 0.0))
-            throw IoError(line_of(table, i) + ": column '" + time +
+            throw InputError(line_of(table, i) + ": column '" + time +
                           "': arrest times must be > 0 (got " + cli::format_number(v) + ")");
         s.t.push_back(v);
         s.arrested.push_back(arrested ? 1 : 0);
@@ -283,7 +283,13 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
         std::fprintf(stderr, "postprocess: powerlaw: skipped %zu of %zu rows with NA\n",
                      table.rows() - used, table.rows());
     if (groups.empty())
-        throw IoError(table.source + ": no row with every column needed by powerlaw");
+        throw InputError(table.source + ": no row with every column needed by powerlaw");
+    // A mean arrest time must be a positive number: anything else is bad data, named by line.
+    for (const auto& [key, rows] : groups)
+        for (std::size_t i : rows)
+            if (!(tbar[i] > 0.0) || !std::isfinite(tbar[i]))
+                throw InputError(line_of(table, i) + ": column '" + columns.tbar +
+                                 "' must be > 0 (got " + cli::format_number(tbar[i]) + ")");
     OutputTable out;
     if (grouped)
         out.columns.push_back(columns.group);

@@ -89,7 +89,7 @@ int body(int argc, char** argv) {
                     {t.column("mu")[i], t.column("phi")[i], t.column("phi_sd")[i], arrested});
             }
         } else {
-            throw IoError(path + ": neither an ensemble table (mu_s, tau_a, n_arrested, ...) nor a "
+            throw InputError(path + ": neither an ensemble table (mu_s, tau_a, n_arrested, ...) nor a "
                                  "powerlaw table (mu_s, mu_c, ...)");
         }
     }

@@ -24,6 +24,13 @@ struct IoError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+// An input file that cannot be read or is not what it should be (truncated, corrupt, foreign,
+// malformed): bad input, which the apps report like a bad option (exit 2), unlike a failure
+// to write (IoError, exit 1).
+struct InputError : IoError {
+    using IoError::IoError;
+};
+
 // "name must be requirement (got value)", the value printed exactly.
 inline std::string must_be(const std::string& name, double value, const char* requirement) {
     std::ostringstream os;

@@ -3,8 +3,11 @@
 #include "common/errors.hpp"
 
 #include <H5Cpp.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -12,6 +15,21 @@
 namespace flowarrest::sim {
 
 namespace {
+
+// Every dataset is one chunk with HDF5's Fletcher-32 checksum, so that damaged raw data is an
+// error on reading instead of a silently different state (metadata carries its own checksums
+// (HDF5's file format 1.0 has none for its metadata, see write_run_file). Empty datasets stay
+// contiguous.
+H5::DSetCreatPropList checksummed(int rank, const hsize_t* dims) {
+    H5::DSetCreatPropList p;
+    for (int k = 0; k < rank; ++k)
+        if (dims[k] == 0)
+            return p;
+    p.setChunk(rank, dims);
+    p.setFletcher32();
+    return p;
+}
+
 
 void attr_double(H5::H5Object& obj, const std::string& name, double v) {
     obj.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR))
@@ -46,14 +64,15 @@ void write_element(H5::Group& parent, const std::string& name,
         get(samples[k], value.data() + k * per);
     }
     H5::DataSpace s1(1, &count);
-    g.createDataSet("step", H5::PredType::NATIVE_LLONG, s1)
+    g.createDataSet("step", H5::PredType::NATIVE_LLONG, s1, checksummed(1, &count))
         .write(step.data(), H5::PredType::NATIVE_LLONG);
-    g.createDataSet("time", H5::PredType::NATIVE_DOUBLE, s1)
+    g.createDataSet("time", H5::PredType::NATIVE_DOUBLE, s1, checksummed(1, &count))
         .write(time.data(), H5::PredType::NATIVE_DOUBLE);
     std::vector<hsize_t> dims{count};
     dims.insert(dims.end(), extent.begin(), extent.end());
     H5::DataSpace sv(static_cast<int>(dims.size()), dims.data());
-    g.createDataSet("value", H5::PredType::NATIVE_DOUBLE, sv)
+    g.createDataSet("value", H5::PredType::NATIVE_DOUBLE, sv,
+                    checksummed(static_cast<int>(dims.size()), dims.data()))
         .write(value.data(), H5::PredType::NATIVE_DOUBLE);
 }
 
@@ -73,7 +92,7 @@ template <class T>
 void put(H5::Group& g, const std::string& name, const T* data, std::size_t rows, std::size_t cols) {
     const hsize_t dims[2] = {rows, cols};
     H5::DataSpace space(2, dims);
-    H5::DataSet ds = g.createDataSet(name, h5_type<T>(), space);
+    H5::DataSet ds = g.createDataSet(name, h5_type<T>(), space, checksummed(2, dims));
     if (rows * cols > 0)
         ds.write(data, h5_type<T>());
 }
@@ -81,14 +100,14 @@ template <class T>
 std::vector<T> get(const H5::Group& g, const std::string& name, std::size_t cols,
                    const std::string& path) {
     if (!g.nameExists(name))
-        throw IoError(path + ": checkpoint has no " + name);
+        throw InputError(path + ": checkpoint has no " + name);
     H5::DataSet ds = g.openDataSet(name);
     hsize_t dims[2] = {0, 0};
     if (ds.getSpace().getSimpleExtentNdims() != 2)
-        throw IoError(path + ": checkpoint " + name + " is not 2-d");
+        throw InputError(path + ": checkpoint " + name + " is not 2-d");
     ds.getSpace().getSimpleExtentDims(dims);
     if (dims[1] != cols)
-        throw IoError(path + ": checkpoint " + name + " has the wrong shape");
+        throw InputError(path + ": checkpoint " + name + " has the wrong shape");
     std::vector<T> out(dims[0] * dims[1]);
     if (!out.empty())
         ds.read(out.data(), h5_type<T>());
@@ -116,7 +135,7 @@ void put_mat(H5::Group& g, const std::string& name, const Mat3& m) {
 Mat3 get_mat(const H5::Group& g, const std::string& name, const std::string& path) {
     const auto flat = get<double>(g, name, 3, path);
     if (flat.size() != 9)
-        throw IoError(path + ": checkpoint " + name + " is not 3x3");
+        throw InputError(path + ": checkpoint " + name + " is not 3x3");
     Mat3 m;
     for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b)
@@ -127,24 +146,24 @@ void put_d(H5::Group& g, const std::string& name, double v) { attr_double(g, nam
 void put_l(H5::Group& g, const std::string& name, long v) { attr_long(g, name, v); }
 double get_d(const H5::Group& g, const std::string& name, const std::string& path) {
     if (!g.attrExists(name))
-        throw IoError(path + ": checkpoint has no attribute " + name);
+        throw InputError(path + ": checkpoint has no attribute " + name);
     double v;
     g.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
     return v;
 }
 std::string get_s(const H5::Group& g, const std::string& name, const std::string& path) {
     if (!g.attrExists(name))
-        throw IoError(path + ": checkpoint has no attribute " + name);
+        throw InputError(path + ": checkpoint has no attribute " + name);
     H5::Attribute a = g.openAttribute(name);
     if (a.getTypeClass() != H5T_STRING)
-        throw IoError(path + ": checkpoint attribute " + name + " is not a string");
+        throw InputError(path + ": checkpoint attribute " + name + " is not a string");
     std::string v;
     a.read(a.getStrType(), v);
     return v;
 }
 long get_l(const H5::Group& g, const std::string& name, const std::string& path) {
     if (!g.attrExists(name))
-        throw IoError(path + ": checkpoint has no attribute " + name);
+        throw InputError(path + ": checkpoint has no attribute " + name);
     long long v;
     g.openAttribute(name).read(H5::PredType::NATIVE_LLONG, &v);
     return static_cast<long>(v);
@@ -259,7 +278,7 @@ RunConfig read_config(const H5::Group& g, const std::string& path) {
     c.cell_damping = get_d(g, "cell_damping", path);
     const long ref = get_l(g, "reference", path);
     if (ref < 0 || ref > 3)
-        throw IoError(path + ": checkpoint reference policy is invalid");
+        throw InputError(path + ": checkpoint reference policy is invalid");
     c.reference = static_cast<ReferencePolicy>(ref);
     c.reference_reset_interval = get_l(g, "reference_reset_interval", path);
     // Absent from run files written before the control modes existed: the PK2 control they
@@ -268,14 +287,14 @@ RunConfig read_config(const H5::Group& g, const std::string& path) {
         const std::string mode = get_s(g, "control", path);
         const auto m = control_mode_from_string(mode);
         if (!m)
-            throw IoError(path + ": checkpoint control mode '" + mode + "' is unknown");
+            throw InputError(path + ": checkpoint control mode '" + mode + "' is unknown");
         c.control = *m;
         c.volume_mass_factor = get_d(g, "volume_mass_factor", path);
         c.volume_damping = get_d(g, "volume_damping", path);
         const std::string quench = get_s(g, "volume_quench", path);
         const auto q = volume_quench_from_string(quench);
         if (!q)
-            throw IoError(path + ": checkpoint volume quench '" + quench + "' is unknown");
+            throw InputError(path + ": checkpoint volume quench '" + quench + "' is unknown");
         c.volume_quench = *q;
         c.volume_quench_count = g.attrExists("volume_quench_count")
                                     ? get_l(g, "volume_quench_count", path)
@@ -305,7 +324,7 @@ RunConfig read_config(const H5::Group& g, const std::string& path) {
         const auto rate = arrest_rate_from_string(get_s(g, "arrest_rate", path));
         const auto criterion = arrest_criterion_from_string(get_s(g, "arrest_criterion", path));
         if (!rate || !criterion)
-            throw IoError(path + ": checkpoint arrest rate or criterion is unknown");
+            throw InputError(path + ": checkpoint arrest rate or criterion is unknown");
         c.arrest.rate = *rate;
         c.arrest.criterion = *criterion;
     } else {
@@ -393,8 +412,18 @@ void write_run_file(const std::string& path, const ArrestRun& run, const Paramet
                     const std::string& program_version) {
     const std::string tmp = path + ".tmp";
     H5::Exception::dontPrint();
+    // The file is built in memory (HDF5's core driver, no backing store) and then written with
+    // plain stdio: a full disk or an I/O error is then one checked write, not a failure inside
+    // HDF5's close, after which HDF5 1.10's H5File destructor closes again and crashes
+    // (measured: SIGSEGV in H5F__close on a full tmpfs).
+    std::vector<char> image;
     try {
-        H5::H5File file(tmp, H5F_ACC_TRUNC);
+        H5::FileAccPropList in_memory;
+        in_memory.setCore(1 << 20, false);
+        // The default (1.0) file format: its metadata has no checksums, but the newer
+        // checksummed superblocks (v2, v3) come out of H5Fget_file_image with a wrong checksum
+        // in HDF5 1.10.8 (measured: "incorrect metadata checksum" on reading).
+        H5::H5File file(tmp, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, in_memory);
         {
             H5::Group h5md = file.createGroup("/h5md");
             const int version[2] = {1, 1};
@@ -477,10 +506,31 @@ void write_run_file(const std::string& path, const ArrestRun& run, const Paramet
             attr_long(res, "seed", static_cast<long>(run.config().seed));
         }
         write_checkpoint(file, run);
+        file.flush(H5F_SCOPE_GLOBAL);
+        const ssize_t size = H5Fget_file_image(file.getId(), nullptr, 0);
+        if (size <= 0)
+            throw IoError(tmp + ": HDF5 could not build the file image");
+        image.resize(static_cast<std::size_t>(size));
+        if (H5Fget_file_image(file.getId(), image.data(), image.size()) != size)
+            throw IoError(tmp + ": HDF5 could not copy the file image");
         file.close();
     } catch (const H5::Exception& e) {
-        std::filesystem::remove(tmp);
         throw IoError(tmp + ": HDF5 write failed: " + e.getDetailMsg());
+    }
+    {
+        std::FILE* out = std::fopen(tmp.c_str(), "wb");
+        if (!out)
+            throw IoError(tmp + ": cannot open for writing: " + std::strerror(errno));
+        const bool written = std::fwrite(image.data(), 1, image.size(), out) == image.size();
+        const int write_errno = errno;
+        const bool flushed = written && std::fflush(out) == 0 && fsync(fileno(out)) == 0;
+        const int flush_errno = errno;
+        const bool closed = std::fclose(out) == 0;
+        if (!(written && flushed && closed)) {
+            const int e = !written ? write_errno : !flushed ? flush_errno : errno;
+            std::filesystem::remove(tmp);
+            throw IoError(tmp + ": write failed: " + std::strerror(e));
+        }
     }
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);
@@ -499,22 +549,25 @@ bool is_hdf5_file(const std::string& path) {
 
 RunRecord read_run_record(const std::string& path) {
     H5::Exception::dontPrint();
+    std::error_code exists_error;
+    if (!std::filesystem::is_regular_file(path, exists_error))
+        throw InputError(path + ": no such file");
     RunRecord r;
     try {
         H5::H5File file(path, H5F_ACC_RDONLY);
         if (!file.nameExists("/result"))
-            throw IoError(path + ": no /result group (not a simulate run file)");
+            throw InputError(path + ": no /result group (not a simulate run file)");
         H5::Group res = file.openGroup("/result");
         auto d = [&](const char* name) {
             if (!res.attrExists(name))
-                throw IoError(path + ": /result has no attribute " + name);
+                throw InputError(path + ": /result has no attribute " + name);
             double v;
             res.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
             return v;
         };
         auto l = [&](const char* name) {
             if (!res.attrExists(name))
-                throw IoError(path + ": /result has no attribute " + name);
+                throw InputError(path + ": /result has no attribute " + name);
             long long v;
             res.openAttribute(name).read(H5::PredType::NATIVE_LLONG, &v);
             return v;
@@ -533,7 +586,7 @@ RunRecord read_run_record(const std::string& path) {
         r.steps = static_cast<long>(l("steps"));
         r.wall_seconds = d("wall_seconds");
     } catch (const H5::Exception& e) {
-        throw IoError(path + ": cannot read as a simulate run file: " + e.getDetailMsg());
+        throw InputError(path + ": cannot read as a simulate run file: " + e.getDetailMsg());
     }
     return r;
 }
@@ -544,11 +597,14 @@ namespace flowarrest::sim {
 
 SavedRun read_checkpoint(const std::string& path) {
     H5::Exception::dontPrint();
+    std::error_code exists_error;
+    if (!std::filesystem::is_regular_file(path, exists_error))
+        throw InputError(path + ": no such file");
     SavedRun saved;
     try {
         H5::H5File file(path, H5F_ACC_RDONLY);
         if (!file.nameExists("/checkpoint"))
-            throw IoError(path + ": no /checkpoint group (not a simulate run file)");
+            throw InputError(path + ": no /checkpoint group (not a simulate run file)");
         H5::Group g = file.openGroup("/checkpoint");
         saved.config = read_config(g.openGroup("config"), path);
         RunCheckpoint& cp = saved.checkpoint;
@@ -570,7 +626,7 @@ SavedRun read_checkpoint(const std::string& path) {
              {p.s.size(), p.x.size(), p.u.size(), p.omega.size(), p.force.size(), p.torque.size(),
               p.mass.size(), p.inv_mass.size(), p.inv_inertia.size(), st.ids.size()})
             if (size != n)
-                throw IoError(path + ": checkpoint particle arrays differ in length");
+                throw InputError(path + ": checkpoint particle arrays differ in length");
         st.h = get_mat(g, "h", path);
         st.L = get_mat(g, "L", path);
         auto& nb = st.neighbors;
@@ -582,7 +638,7 @@ SavedRun read_checkpoint(const std::string& path) {
         if (nb.pairs.row_start.size() != n + 1 || nb.pairs.col_start.size() != n + 1 ||
             nb.pairs.image.size() != nb.pairs.j.size() ||
             nb.pairs.col_pair.size() != nb.pairs.j.size())
-            throw IoError(path + ": checkpoint pair list is inconsistent");
+            throw InputError(path + ": checkpoint pair list is inconsistent");
         nb.s_at_build = get_vec3(g, "s_at_build", path);
         nb.h_at_build = get_mat(g, "h_at_build", path);
         nb.h_inv_at_build = get_mat(g, "h_inv_at_build", path);
@@ -623,7 +679,7 @@ SavedRun read_checkpoint(const std::string& path) {
         cp.mu_at_arrest = get_d(g, "mu_at_arrest", path);
         cp.mu_window_used = get_d(g, "mu_window_used", path);
     } catch (const H5::Exception& e) {
-        throw IoError(path + ": cannot read the checkpoint: " + e.getDetailMsg());
+        throw InputError(path + ": cannot read the checkpoint: " + e.getDetailMsg());
     }
     return saved;
 }

@@ -60,3 +60,21 @@ target_compile_definitions(simulate_cli_test PRIVATE SIMULATE_BIN="$<TARGET_FILE
 target_include_directories(simulate_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(simulate_cli_test simulate)
 gtest_discover_tests(simulate_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Issue 15: SIGKILL at random moments (simulate, postprocess --out, tabulate --out).
+add_executable(kill_test cli/kill_test.cpp)
+target_link_libraries(kill_test PRIVATE flowarrest::sim GTest::gtest GTest::gtest_main flowarrest_warnings)
+target_compile_definitions(kill_test PRIVATE SIMULATE_BIN="$<TARGET_FILE:simulate>"
+                           POSTPROCESS_BIN="$<TARGET_FILE:postprocess>" TABULATE_BIN="$<TARGET_FILE:tabulate>")
+add_dependencies(kill_test simulate postprocess tabulate)
+gtest_discover_tests(kill_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Issue 15: truncated, zeroed, foreign run files; a full disk during a checkpoint.
+add_executable(corrupt_files_test cli/corrupt_files_test.cpp)
+target_link_libraries(corrupt_files_test PRIVATE flowarrest::sim GTest::gtest GTest::gtest_main flowarrest_warnings)
+target_compile_definitions(corrupt_files_test PRIVATE SIMULATE_BIN="$<TARGET_FILE:simulate>"
+                           POSTPROCESS_BIN="$<TARGET_FILE:postprocess>")
+add_dependencies(corrupt_files_test simulate postprocess)
+gtest_discover_tests(corrupt_files_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+target_include_directories(corrupt_files_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(corrupt_files_test PRIVATE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})

@@ -109,7 +109,7 @@ TEST_F(PostprocessCli, BadDataNamesFileAndLineAndWritesNothing) {
     for (const auto& c : cases) {
         const fs::path in = file("data.tsv", c.text);
         const CommandResult r = run("lognormal --out " + out.string() + " " + in.string());
-        EXPECT_EQ(r.code, 1) << c.text;
+        EXPECT_EQ(r.code, 2) << c.text; // bad input
         EXPECT_EQ(count_lines(r.err), 1) << r.err;
         EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
         EXPECT_NE(r.err.find(in.string()), std::string::npos) << r.err;
@@ -281,7 +281,7 @@ TEST_F(PostprocessCli, EnsemblePipesIntoPowerlaw) {
     EXPECT_NE(slurp(dir_ / "table.tex").find("\\begin{tabular}"), std::string::npos);
     const std::string bad =
         std::string(TABULATE_BIN) + " " + in.string() + " 2> " + (dir_ / "tab.err").string();
-    EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 1); // simulate records are neither table
+    EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2); // bad input: records are neither table
     EXPECT_NE(slurp(dir_ / "tab.err").find("neither an ensemble table"), std::string::npos);
     // The same through a pipe.
     const std::string cmd = std::string(POSTPROCESS_BIN) + " ensemble --resamples 2000 " +

@@ -235,7 +235,7 @@ TEST_F(SimulateCli, SigtermWritesACheckpointAndResumeFinishesTheSameRun) {
     EXPECT_EQ(changed.code, 2);
     EXPECT_NE(changed.err.find("--mu-s cannot be combined with --resume"), std::string::npos);
     const Result corrupt = run("--resume " + file("bad.h5", "junk").string());
-    EXPECT_EQ(corrupt.code, 1);
+    EXPECT_EQ(corrupt.code, 2); // a corrupt input file is bad input
     EXPECT_EQ(lines(corrupt.err), 1);
 }
 

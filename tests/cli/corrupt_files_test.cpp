@@ -1,0 +1,158 @@
+// Issue 15: corrupt and foreign files. A truncated, zeroed, partly overwritten or foreign
+// HDF5 file given to `simulate --resume` or `postprocess ensemble` is bad input: one line
+// naming the file, exit 2, never a crash (exit >= 128). A full disk during a checkpoint is one
+// line and exit 1, with the previous checkpoint intact.
+#include "sim/trajectory_io.hpp"
+
+#include <H5Cpp.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+struct Result {
+    int code; // exit code, or 128 + signal
+    std::string err;
+};
+
+Result run(const std::string& command, const fs::path& dir) {
+    const int status =
+        std::system((command + " > /dev/null 2> " + (dir / "err").string()).c_str());
+    int code = -1;
+    if (WIFEXITED(status))
+        code = WEXITSTATUS(status);
+    else if (WIFSIGNALED(status))
+        code = 128 + WTERMSIG(status);
+    return {code, slurp(dir / "err")};
+}
+
+int lines(const std::string& s) {
+    int n = 0;
+    for (char c : s)
+        n += c == '\n';
+    return n;
+}
+
+class CorruptFiles : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("flowarrest_corrupt_" +
+                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    fs::path write(const std::string& name, const std::string& bytes) {
+        std::ofstream(dir_ / name, std::ios::binary) << bytes;
+        return dir_ / name;
+    }
+    fs::path dir_;
+};
+
+} // namespace
+
+TEST_F(CorruptFiles, DamagedOrForeignRunFilesAreBadInputNamedInOneLine) {
+    const fs::path good = dir_ / "good.h5";
+    ASSERT_EQ(run(std::string(SIMULATE_BIN) + " --n 100 --t-max 20 --out " + good.string(), dir_)
+                  .code,
+              0);
+    const std::string bytes = slurp(good);
+    ASSERT_GT(bytes.size(), 4096u);
+    std::vector<fs::path> bad;
+    // Truncated at 1%, 10%, 50%, 90%, 99% and 8 bytes short.
+    for (double f : {0.01, 0.1, 0.5, 0.9, 0.99})
+        bad.push_back(write("trunc_" + std::to_string(static_cast<int>(f * 100)) + ".h5",
+                            bytes.substr(0, static_cast<std::size_t>(f * double(bytes.size())))));
+    bad.push_back(write("short8.h5", bytes.substr(0, bytes.size() - 8)));
+    // Zeroed entirely; zeroed after the superblock; a block in the middle overwritten.
+    bad.push_back(write("zeros.h5", std::string(bytes.size(), '\0')));
+    {
+        std::string z = bytes;
+        std::fill(z.begin() + 512, z.end(), '\0');
+        bad.push_back(write("zero_tail.h5", z));
+        std::string m = bytes;
+        std::fill(m.begin() + static_cast<long>(m.size() / 3),
+                  m.begin() + static_cast<long>(m.size() / 3 + 2048), '\x5a');
+        bad.push_back(write("overwritten.h5", m));
+    }
+    // A valid HDF5 file that is not a run file, and a text file.
+    {
+        const fs::path foreign = dir_ / "foreign.h5";
+        H5::H5File f(foreign.string(), H5F_ACC_TRUNC);
+        f.createGroup("/something");
+        f.createGroup("/checkpoint"); // even with a group of the right name
+        bad.push_back(foreign);
+    }
+    bad.push_back(write("text.h5", "mu_s\ttau_a\n1\t2\n"));
+    for (const fs::path& f : bad) {
+        for (const std::string& command :
+             {std::string(SIMULATE_BIN) + " --resume " + f.string() + " --out " +
+                  (dir_ / "resumed.h5").string(),
+              std::string(POSTPROCESS_BIN) + " ensemble --resamples 100 " + f.string()}) {
+            fs::remove(dir_ / "resumed.h5");
+            const Result r = run(command, dir_);
+            EXPECT_LT(r.code, 128) << command << ": crashed";
+            // A run file overwritten in the middle may still read if the damage is in unused
+            // space; anything else is bad input.
+            if (r.code == 0 && f.filename() == "overwritten.h5")
+                continue;
+            EXPECT_EQ(r.code, 2) << command << ": " << r.err;
+            EXPECT_EQ(lines(r.err), 1) << command << ": " << r.err;
+            EXPECT_NE(r.err.find(f.string()), std::string::npos) << command << ": " << r.err;
+            EXPECT_FALSE(fs::exists(dir_ / "resumed.h5")) << command;
+        }
+    }
+}
+
+TEST_F(CorruptFiles, AFullDiskDuringACheckpointKeepsThePreviousOne) {
+    // The size of a first checkpoint of this run, on the normal disk.
+    const std::string args = std::string(SIMULATE_BIN) + " --n 300 --mu-s 0.5 --seed 2";
+    const fs::path probe = dir_ / "probe.h5";
+    ASSERT_EQ(run(args + " --t-max 20 --out " + probe.string(), dir_).code, 0);
+    const auto size = fs::file_size(probe);
+    // A tmpfs with room for one run file and half of a second: the second checkpoint (written
+    // to .tmp beside the first) runs out of space.
+    const fs::path mnt = dir_ / "small";
+    fs::create_directories(mnt);
+    const std::string mount = "mount -t tmpfs -o size=" + std::to_string(size * 3 / 2 + 8192) +
+                              " tmpfs " + mnt.string() + " 2> /dev/null";
+    if (std::system(mount.c_str()) != 0)
+        GTEST_SKIP() << "cannot mount a tmpfs here (needs root): the full-disk case is untested";
+    const fs::path out = mnt / "run.h5";
+    const Result r = run(args + " --t-max 200 --checkpoint-every 1000 --out " + out.string(), dir_);
+    std::string kept_error;
+    bool readable = false;
+    long step = -1;
+    try {
+        step = flowarrest::sim::read_checkpoint(out.string()).checkpoint.simulation.step;
+        readable = true;
+    } catch (const std::exception& e) {
+        kept_error = e.what();
+    }
+    const bool tmp_left = fs::exists(out.string() + ".tmp");
+    std::system(("umount " + mnt.string()).c_str());
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("run.h5"), std::string::npos) << r.err;
+    EXPECT_TRUE(readable) << kept_error;
+    EXPECT_EQ(step, 1000); // the first checkpoint, intact
+    EXPECT_FALSE(tmp_left);
+}
