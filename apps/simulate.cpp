@@ -155,6 +155,8 @@ sim::ParameterList parameter_list(const sim::RunConfig& c) {
             {"dt", f(c.sim.dt)},
             {"skin", f(c.sim.skin)},
             {"sort_interval", std::to_string(c.sim.sort_interval)},
+            {"drag", f(c.sim.drag)},
+            {"finite_check_interval", std::to_string(c.sim.finite_check_interval)},
             {"max_overlap_ratio", f(c.sim.max_overlap_ratio)},
             {"p_a", f(c.p_a)},
             {"tau_a", f(c.tau_a)},
@@ -181,6 +183,7 @@ sim::ParameterList parameter_list(const sim::RunConfig& c) {
             {"arrest_rate", sim::to_string(c.arrest.rate)},
             {"arrest_criterion", sim::to_string(c.arrest.criterion)},
             {"mu_window", f(c.mu_window)},
+            {"mu_every", std::to_string(c.mu_every)},
             {"sampling", c.sampling == sim::Sampling::linear ? "linear" : "log"},
             {"samples_per_decade", f(c.samples_per_decade)},
             {"sample_interval", f(c.sample_interval)}};

@@ -61,6 +61,8 @@ std::vector<std::string> RunConfig::validate() const {
     return problems;
 }
 
+const char* to_string(Sampling s) { return s == Sampling::linear ? "linear" : "logarithmic"; }
+
 namespace {
 // METHOD.md 4.4: masses in units of N m l^2 with l the edge of the jammed cell (phi ~ 0.6) of
 // mass_reference_n particles (of N itself when that is 0: a factor 1 then responds on the

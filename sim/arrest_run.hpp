@@ -17,6 +17,7 @@
 namespace flowarrest::sim {
 
 enum class Sampling { logarithmic, linear };
+const char* to_string(Sampling s); // "logarithmic" or "linear"
 
 struct RunConfig {
     long n = 1000;          // particles

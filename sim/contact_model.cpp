@@ -28,4 +28,8 @@ std::vector<std::string> ContactParams::validate() const {
     return problems;
 }
 
+const char* to_string(TorqueArm a) {
+    return a == TorqueArm::radius ? "radius" : "contact_point";
+}
+
 } // namespace flowarrest::sim

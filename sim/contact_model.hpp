@@ -18,6 +18,8 @@ enum class TorqueArm {
     radius,        // at distance R_i from centre i (LAMMPS gran/hooke/history)
     contact_point, // at R_i - delta/2, the middle of the overlap; conserves angular momentum
 };
+const char* to_string(TorqueArm a); // "radius" or "contact_point"
+
 
 struct ContactParams {
     double k_n = 1.0;        // normal spring stiffness, k_n (unit of force per length)

@@ -169,6 +169,26 @@ long get_l(const H5::Group& g, const std::string& name, const std::string& path)
     return static_cast<long>(v);
 }
 
+// An enum attribute: written by name; run files written before that hold the ordinal, which
+// is read through `ordinals` (the enum's order then).
+template <class E>
+E get_enum(const H5::Group& g, const std::string& name, const std::string& path,
+           std::initializer_list<E> ordinals) {
+    if (!g.attrExists(name))
+        throw InputError(path + ": checkpoint has no attribute " + name);
+    if (g.openAttribute(name).getTypeClass() == H5T_STRING) {
+        const std::string text = get_s(g, name, path);
+        for (E e : ordinals)
+            if (text == to_string(e))
+                return e;
+        throw InputError(path + ": checkpoint " + name + " '" + text + "' is unknown");
+    }
+    const long k = get_l(g, name, path);
+    if (k < 0 || k >= static_cast<long>(ordinals.size()))
+        throw InputError(path + ": checkpoint " + name + " " + std::to_string(k) + " is invalid");
+    return *(ordinals.begin() + k);
+}
+
 constexpr std::size_t kSampleWidth = 12 + 27;
 void sample_into(const RunSample& s, double* out) {
     const double v[12] = {
@@ -216,7 +236,7 @@ void write_config(H5::Group& g, const RunConfig& c) {
     put_d(g, "gamma_n", ct.gamma_n);
     put_d(g, "gamma_t", ct.gamma_t);
     put_d(g, "mu_s", ct.mu_s);
-    put_l(g, "torque_arm", ct.torque_arm == TorqueArm::radius ? 0 : 1);
+    attr_string(g, "torque_arm", to_string(ct.torque_arm)); // enums by name, not ordinal
     put_d(g, "dt", c.sim.dt);
     put_d(g, "skin", c.sim.skin);
     put_d(g, "drag", c.sim.drag);
@@ -227,7 +247,7 @@ void write_config(H5::Group& g, const RunConfig& c) {
     put_d(g, "tau_a", c.tau_a);
     put_d(g, "cell_mass_factor", c.cell_mass_factor);
     put_d(g, "cell_damping", c.cell_damping);
-    put_l(g, "reference", static_cast<long>(c.reference));
+    attr_string(g, "reference", to_string(c.reference));
     put_l(g, "reference_reset_interval", c.reference_reset_interval);
     attr_string(g, "control", to_string(c.control)); // by name: enum order may change
     put_d(g, "volume_mass_factor", c.volume_mass_factor);
@@ -245,7 +265,7 @@ void write_config(H5::Group& g, const RunConfig& c) {
     put_d(g, "sustain_time", c.arrest.sustain_time);
     attr_string(g, "arrest_rate", to_string(c.arrest.rate));
     attr_string(g, "arrest_criterion", to_string(c.arrest.criterion));
-    put_l(g, "sampling", c.sampling == Sampling::linear ? 1 : 0);
+    attr_string(g, "sampling", to_string(c.sampling));
     put_d(g, "samples_per_decade", c.samples_per_decade);
     put_d(g, "sample_interval", c.sample_interval);
     put_d(g, "mu_window", c.mu_window);
@@ -265,7 +285,7 @@ RunConfig read_config(const H5::Group& g, const std::string& path) {
     ct.gamma_t = get_d(g, "gamma_t", path);
     ct.mu_s = get_d(g, "mu_s", path);
     ct.torque_arm =
-        get_l(g, "torque_arm", path) == 0 ? TorqueArm::radius : TorqueArm::contact_point;
+        get_enum(g, "torque_arm", path, {TorqueArm::radius, TorqueArm::contact_point});
     c.sim.dt = get_d(g, "dt", path);
     c.sim.skin = get_d(g, "skin", path);
     c.sim.drag = get_d(g, "drag", path);
@@ -276,10 +296,9 @@ RunConfig read_config(const H5::Group& g, const std::string& path) {
     c.tau_a = get_d(g, "tau_a", path);
     c.cell_mass_factor = get_d(g, "cell_mass_factor", path);
     c.cell_damping = get_d(g, "cell_damping", path);
-    const long ref = get_l(g, "reference", path);
-    if (ref < 0 || ref > 3)
-        throw InputError(path + ": checkpoint reference policy is invalid");
-    c.reference = static_cast<ReferencePolicy>(ref);
+    c.reference = get_enum(g, "reference", path,
+                           {ReferencePolicy::flip_consistent, ReferencePolicy::fixed,
+                            ReferencePolicy::reset_every, ReferencePolicy::current});
     c.reference_reset_interval = get_l(g, "reference_reset_interval", path);
     // Absent from run files written before the control modes existed: the PK2 control they
     // all used, with a single cell mass and no volume drag or quench.
@@ -331,7 +350,7 @@ RunConfig read_config(const H5::Group& g, const std::string& path) {
         c.arrest.rate = ArrestRate::deviatoric;
         c.arrest.criterion = ArrestCriterion::first_crossing;
     }
-    c.sampling = get_l(g, "sampling", path) == 1 ? Sampling::linear : Sampling::logarithmic;
+    c.sampling = get_enum(g, "sampling", path, {Sampling::logarithmic, Sampling::linear});
     c.samples_per_decade = get_d(g, "samples_per_decade", path);
     c.sample_interval = get_d(g, "sample_interval", path);
     c.mu_window = get_d(g, "mu_window", path);

@@ -167,3 +167,114 @@ TEST(Checkpoint, CorruptOrForeignFilesAreIoErrors) {
     std::filesystem::remove(path);
     EXPECT_THROW(read_checkpoint("/nonexistent/run.h5"), flowarrest::IoError);
 }
+
+// Issue 16: every RunConfig field survives the run file, each set away from its default (a
+// field written as its default, or not at all, would pass unnoticed otherwise). Enums are
+// stored by name. The size check fails when a field is added to RunConfig, SimulationParams,
+// ContactParams or ArrestParams: serialise it (trajectory_io.cpp), add it here, then update
+// the size (x86-64, g++).
+TEST(Checkpoint, EveryConfigurationFieldRoundTripsThroughTheRunFile) {
+    RunConfig c;
+    c.n = 123;
+    c.width = 0.07;
+    c.phi0 = 0.06;
+    c.seed = 99;
+    auto& ct = c.sim.contact;
+    ct.k_n = 1.5;
+    ct.k_t = 0.4;
+    ct.gamma_n = 0.2;
+    ct.gamma_t = 0.09;
+    ct.mu_s = 0.7;
+    ct.torque_arm = TorqueArm::contact_point;
+    c.sim.dt = 0.015;
+    c.sim.skin = 0.25;
+    c.sim.drag = 0.001;
+    c.sim.max_overlap_ratio = 0.15;
+    c.sim.finite_check_interval = 50;
+    c.sim.sort_interval = 500;
+    c.p_a = 2e-4;
+    c.tau_a = 3e-5;
+    c.cell_mass_factor = 0.4;
+    c.cell_damping = 0.002;
+    c.reference = ReferencePolicy::reset_every;
+    c.reference_reset_interval = 700;
+    c.control = ControlMode::cauchy;
+    c.volume_mass_factor = 0.02;
+    c.volume_damping = 0.003;
+    c.volume_quench = VolumeQuench::always;
+    c.volume_quench_count = 3;
+    c.mass_reference_n = 800;
+    c.t_max = 30.0;
+    c.hold_time = 5.0;
+    c.arrest = {.gamma_dot_min = 2e-7,
+                .mobile_gamma_dot = 2e-6,
+                .mobile_phi = 0.45,
+                .sustain_time = 50.0,
+                .rate = ArrestRate::full,
+                .criterion = ArrestCriterion::sustained};
+    c.sampling = Sampling::linear;
+    c.samples_per_decade = 10.0;
+    c.sample_interval = 5.0;
+    c.mu_window = 20.0;
+    c.mu_every = 5;
+    c.runaway_width_factor = 2.5;
+    c.runaway_stretch = 7.0;
+    ArrestRun run(c);
+    run.advance([] { return true; }, 10); // one pause: a checkpoint of a run under way
+    const auto path = std::filesystem::temp_directory_path() / "flowarrest_fields_test.h5";
+    write_run_file(path.string(), run, {}, "test");
+    const RunConfig r = read_checkpoint(path.string()).config;
+    {
+        H5::H5File f(path.string(), H5F_ACC_RDONLY);
+        H5::Group g = f.openGroup("/checkpoint/config");
+        for (const char* name : {"reference", "torque_arm", "sampling", "control", "volume_quench",
+                                 "arrest_rate", "arrest_criterion"})
+            EXPECT_EQ(g.openAttribute(name).getTypeClass(), H5T_STRING) << name;
+    }
+    std::filesystem::remove(path);
+    EXPECT_EQ(r.n, c.n);
+    EXPECT_EQ(r.width, c.width);
+    EXPECT_EQ(r.phi0, c.phi0);
+    EXPECT_EQ(r.seed, c.seed);
+    EXPECT_EQ(r.sim.contact.k_n, ct.k_n);
+    EXPECT_EQ(r.sim.contact.k_t, ct.k_t);
+    EXPECT_EQ(r.sim.contact.gamma_n, ct.gamma_n);
+    EXPECT_EQ(r.sim.contact.gamma_t, ct.gamma_t);
+    EXPECT_EQ(r.sim.contact.mu_s, ct.mu_s);
+    EXPECT_EQ(r.sim.contact.torque_arm, ct.torque_arm);
+    EXPECT_EQ(r.sim.dt, c.sim.dt);
+    EXPECT_EQ(r.sim.skin, c.sim.skin);
+    EXPECT_EQ(r.sim.drag, c.sim.drag);
+    EXPECT_EQ(r.sim.max_overlap_ratio, c.sim.max_overlap_ratio);
+    EXPECT_EQ(r.sim.finite_check_interval, c.sim.finite_check_interval);
+    EXPECT_EQ(r.sim.sort_interval, c.sim.sort_interval);
+    EXPECT_EQ(r.p_a, c.p_a);
+    EXPECT_EQ(r.tau_a, c.tau_a);
+    EXPECT_EQ(r.cell_mass_factor, c.cell_mass_factor);
+    EXPECT_EQ(r.cell_damping, c.cell_damping);
+    EXPECT_EQ(r.reference, c.reference);
+    EXPECT_EQ(r.reference_reset_interval, c.reference_reset_interval);
+    EXPECT_EQ(r.control, c.control);
+    EXPECT_EQ(r.volume_mass_factor, c.volume_mass_factor);
+    EXPECT_EQ(r.volume_damping, c.volume_damping);
+    EXPECT_EQ(r.volume_quench, c.volume_quench);
+    EXPECT_EQ(r.volume_quench_count, c.volume_quench_count);
+    EXPECT_EQ(r.mass_reference_n, c.mass_reference_n);
+    EXPECT_EQ(r.t_max, c.t_max);
+    EXPECT_EQ(r.hold_time, c.hold_time);
+    EXPECT_EQ(r.arrest.gamma_dot_min, c.arrest.gamma_dot_min);
+    EXPECT_EQ(r.arrest.mobile_gamma_dot, c.arrest.mobile_gamma_dot);
+    EXPECT_EQ(r.arrest.mobile_phi, c.arrest.mobile_phi);
+    EXPECT_EQ(r.arrest.sustain_time, c.arrest.sustain_time);
+    EXPECT_EQ(r.arrest.rate, c.arrest.rate);
+    EXPECT_EQ(r.arrest.criterion, c.arrest.criterion);
+    EXPECT_EQ(r.sampling, c.sampling);
+    EXPECT_EQ(r.samples_per_decade, c.samples_per_decade);
+    EXPECT_EQ(r.sample_interval, c.sample_interval);
+    EXPECT_EQ(r.mu_window, c.mu_window);
+    EXPECT_EQ(r.mu_every, c.mu_every);
+    EXPECT_EQ(r.runaway_width_factor, c.runaway_width_factor);
+    EXPECT_EQ(r.runaway_stretch, c.runaway_stretch);
+    EXPECT_EQ(sizeof(RunConfig), 336u) << "RunConfig changed: serialise the new field and add it "
+                                          "to this test";
+}
