@@ -75,10 +75,12 @@ $(OUT)/table.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
 	$(BIN)/tabulate --out $@ $^
 
 # The same fit of the censored log-normal's mean (ensemble's ln_mean), which unlike the PRL's
-# mean of the arrested runs accounts for the censored ones (docs/statistics.md).
+# mean of the arrested runs accounts for the censored ones (docs/statistics.md); so a point
+# where few runs arrested stays in (its interval says how little it knows), and only a mean
+# that falls past the peak is left out.
 $(OUT)/powerlaw_lognormal.tsv: $(OUT)/ensemble.tsv
 	$(BIN)/postprocess powerlaw --tbar-column ln_mean --lo-column ln_mean_lo \
-	    --hi-column ln_mean_hi --out $@ $<
+	    --hi-column ln_mean_hi --min-arrested-fraction 0 --out $@ $<
 
 $(OUT)/table_lognormal.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_lognormal.tsv
 	$(BIN)/tabulate --out $@ $^
