@@ -295,7 +295,8 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
         out.columns.push_back(columns.group);
     for (const char* c :
          {"n", "mu_c", "se_mu_c", "alpha", "se_alpha", "t0", "se_t0", "A", "se_A", "chi2",
-          "reduced_chi2", "dof", "residuals", "weighted", "status", "message", "excluded"})
+          "reduced_chi2", "dof", "residuals", "weighted", "status", "message", "excluded",
+          "fit_ok"})
         out.columns.push_back(c);
     const bool counts = table.find(columns.runs) >= 0 && table.find(columns.arrested) >= 0;
     for (const auto& [key, all_rows] : groups) {
@@ -351,7 +352,7 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
                 row.push_back(Undefined{});
             row.insert(row.end(),
                        {std::string(to_string(fit.residuals)), static_cast<long>(fit.weighted),
-                        std::string(to_string(fit.status)), fit.message, excluded});
+                        std::string(to_string(fit.status)), fit.message, excluded, 0L});
             out.rows.push_back(std::move(row));
             continue;
         }
@@ -363,7 +364,8 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
                     number_or_undefined(se, fit.se_A), fit.chi2,
                     number_or_undefined(fit.dof > 0, fit.reduced_chi2), static_cast<long>(fit.dof),
                     std::string(to_string(fit.residuals)), static_cast<long>(fit.weighted),
-                    std::string(to_string(fit.status)), fit.message, excluded});
+                    std::string(to_string(fit.status)), fit.message, excluded,
+                    static_cast<long>(fit.ok())});
         out.rows.push_back(std::move(row));
     }
     return out;

@@ -70,7 +70,10 @@ int body(int argc, char** argv) {
             const auto& mu_s = t.column("mu_s");
             for (std::size_t i = 0; i < t.rows(); ++i) {
                 FrictionRow& r = rows[mu_s[i]];
-                r.has_fit = !is_undefined(t.column("mu_c")[i]); // NA: the fit was not possible
+                // NA: the fit was not possible; fit_ok = 0: degenerate (mu_c or alpha on a
+                // bound) or failed, so its numbers are not a result either.
+                r.has_fit = !is_undefined(t.column("mu_c")[i]) &&
+                            (t.find("fit_ok") < 0 || t.column("fit_ok")[i] == 1.0);
                 r.mu_c = t.column("mu_c")[i];
                 r.alpha = t.column("alpha")[i];
                 r.t0 = t.column("t0")[i];

@@ -210,11 +210,12 @@ TEST_F(PostprocessCli, PowerlawLeavesOutPointsPastTheDivergence) {
     ASSERT_EQ(p.code, 0) << p.err;
     EXPECT_NE(p.err.find("left out mu = 0.37"), std::string::npos) << p.err;
     EXPECT_NE(p.out.find("\tok\t"), std::string::npos) << p.out;
-    EXPECT_NE(p.out.find("\t0.37\n"), std::string::npos) << p.out; // the excluded column
+    EXPECT_NE(p.out.find("\t0.37\t1\n"), std::string::npos) << p.out; // excluded, fit_ok
     const CommandResult all = run("powerlaw --unweighted --keep-all " + in.string());
     ASSERT_EQ(all.code, 0) << all.err;
     EXPECT_EQ(all.err.find("left out"), std::string::npos) << all.err;
-    EXPECT_NE(all.out.find("\tnone\n"), std::string::npos) << all.out;
+    EXPECT_NE(all.out.find("\tdegenerate\t"), std::string::npos) << all.out; // kept: wrecked
+    EXPECT_NE(all.out.find("\tnone\t0\n"), std::string::npos) << all.out;
     const CommandResult bad = run("powerlaw --min-arrested-fraction 2 " + in.string());
     EXPECT_EQ(bad.code, 2);
     EXPECT_NE(bad.err.find("--min-arrested-fraction"), std::string::npos) << bad.err;
