@@ -5,7 +5,9 @@
 #include <H5Cpp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -20,6 +22,47 @@ namespace {
 // error on reading instead of a silently different state (metadata carries its own checksums
 // (HDF5's file format 1.0 has none for its metadata, see write_run_file). Empty datasets stay
 // contiguous.
+// The whole file is checksummed too: HDF5's file format 1.0 has no checksums on its metadata,
+// and a damaged object header can make HDF5 loop or misread (measured). The first 512 bytes
+// are an HDF5 user block holding "flowarrest run file", then "fnv1a64 " and the FNV-1a
+// 64-bit hash of every byte after the user block; readers check it before HDF5 sees the file.
+constexpr std::size_t kUserBlock = 512;
+constexpr const char* kUserBlockTag = "flowarrest run file\n";
+
+std::uint64_t fnv1a64(const char* data, std::size_t size, std::uint64_t h = 14695981039346656037ull) {
+    for (std::size_t k = 0; k < size; ++k) {
+        h ^= static_cast<unsigned char>(data[k]);
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+// Throws InputError when the file carries a checksum that does not match; files written
+// before the checksum existed (HDF5 signature at byte 0) pass unchecked.
+void verify_file_checksum(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    char head[kUserBlock] = {};
+    in.read(head, kUserBlock);
+    const std::string tag(kUserBlockTag);
+    if (in.gcount() < static_cast<std::streamsize>(tag.size()) ||
+        std::string(head, tag.size()) != tag)
+        return; // no user block of ours: an older run file, or not one (HDF5 will say)
+    if (in.gcount() < static_cast<std::streamsize>(kUserBlock))
+        throw InputError(path + ": truncated (shorter than its header)");
+    const std::string rest(head + tag.size(), kUserBlock - tag.size());
+    unsigned long long stored = 0;
+    if (std::sscanf(rest.c_str(), "fnv1a64 %16llx", &stored) != 1)
+        throw InputError(path + ": damaged header (no checksum)");
+    std::uint64_t h = 14695981039346656037ull;
+    std::vector<char> buffer(1 << 16);
+    while (in) {
+        in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+        h = fnv1a64(buffer.data(), static_cast<std::size_t>(in.gcount()), h);
+    }
+    if (h != stored)
+        throw InputError(path + ": damaged or truncated (checksum mismatch)");
+}
+
 H5::DSetCreatPropList checksummed(int rank, const hsize_t* dims) {
     H5::DSetCreatPropList p;
     for (int k = 0; k < rank; ++k)
@@ -442,7 +485,9 @@ void write_run_file(const std::string& path, const ArrestRun& run, const Paramet
         // The default (1.0) file format: its metadata has no checksums, but the newer
         // checksummed superblocks (v2, v3) come out of H5Fget_file_image with a wrong checksum
         // in HDF5 1.10.8 (measured: "incorrect metadata checksum" on reading).
-        H5::H5File file(tmp, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, in_memory);
+        H5::FileCreatPropList with_user_block;
+        with_user_block.setUserblock(kUserBlock);
+        H5::H5File file(tmp, H5F_ACC_TRUNC, with_user_block, in_memory);
         {
             H5::Group h5md = file.createGroup("/h5md");
             const int version[2] = {1, 1};
@@ -537,6 +582,17 @@ void write_run_file(const std::string& path, const ArrestRun& run, const Paramet
         throw IoError(tmp + ": HDF5 write failed: " + e.getDetailMsg());
     }
     {
+        // The image HDF5 returns starts at the superblock; the file has its user block first.
+        if (image.size() >= 8 && std::string(image.data(), 8) == std::string("\x89HDF\r\n\x1a\n", 8))
+            image.insert(image.begin(), kUserBlock, '\0');
+        std::fill(image.begin(), image.begin() + kUserBlock, '\0');
+        const std::uint64_t h = fnv1a64(image.data() + kUserBlock, image.size() - kUserBlock);
+        char header[96];
+        const int n = std::snprintf(header, sizeof header, "%sfnv1a64 %016llx\n", kUserBlockTag,
+                                    static_cast<unsigned long long>(h));
+        std::copy(header, header + n, image.begin());
+    }
+    {
         std::FILE* out = std::fopen(tmp.c_str(), "wb");
         if (!out)
             throw IoError(tmp + ": cannot open for writing: " + std::strerror(errno));
@@ -561,9 +617,14 @@ void write_run_file(const std::string& path, const ArrestRun& run, const Paramet
 
 bool is_hdf5_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    char signature[8] = {};
-    in.read(signature, 8);
-    return in && std::string(signature, 8) == std::string("\x89HDF\r\n\x1a\n", 8);
+    char head[kUserBlock + 8] = {};
+    in.read(head, sizeof head);
+    const std::string signature("\x89HDF\r\n\x1a\n", 8);
+    const auto got = in.gcount();
+    // HDF5's signature is at byte 0, or after a user block (ours: 512 bytes).
+    return (got >= 8 && std::string(head, 8) == signature) ||
+           (got >= static_cast<std::streamsize>(sizeof head) &&
+            std::string(head + kUserBlock, 8) == signature);
 }
 
 RunRecord read_run_record(const std::string& path) {
@@ -571,6 +632,7 @@ RunRecord read_run_record(const std::string& path) {
     std::error_code exists_error;
     if (!std::filesystem::is_regular_file(path, exists_error))
         throw InputError(path + ": no such file");
+    verify_file_checksum(path);
     RunRecord r;
     try {
         H5::H5File file(path, H5F_ACC_RDONLY);
@@ -619,6 +681,7 @@ SavedRun read_checkpoint(const std::string& path) {
     std::error_code exists_error;
     if (!std::filesystem::is_regular_file(path, exists_error))
         throw InputError(path + ": no such file");
+    verify_file_checksum(path);
     SavedRun saved;
     try {
         H5::H5File file(path, H5F_ACC_RDONLY);

@@ -82,6 +82,17 @@ TEST_F(CorruptFiles, DamagedOrForeignRunFilesAreBadInputNamedInOneLine) {
         bad.push_back(write("trunc_" + std::to_string(static_cast<int>(f * 100)) + ".h5",
                             bytes.substr(0, static_cast<std::size_t>(f * double(bytes.size())))));
     bad.push_back(write("short8.h5", bytes.substr(0, bytes.size() - 8)));
+    {
+        // 64 bytes flipped in the metadata just past the superblock (the offset that made
+        // HDF5 loop before the checksum existed), and one bit at the end.
+        std::string m = bytes;
+        for (std::size_t k = 512 + 3600; k < 512 + 3664; ++k)
+            m[k] = static_cast<char>(~m[k]);
+        bad.push_back(write("header_flipped.h5", m));
+        std::string b = bytes;
+        b.back() = static_cast<char>(b.back() ^ 1);
+        bad.push_back(write("last_bit.h5", b));
+    }
     // Zeroed entirely; zeroed after the superblock; a block in the middle overwritten.
     bad.push_back(write("zeros.h5", std::string(bytes.size(), '\0')));
     {
@@ -110,10 +121,8 @@ TEST_F(CorruptFiles, DamagedOrForeignRunFilesAreBadInputNamedInOneLine) {
             fs::remove(dir_ / "resumed.h5");
             const Result r = run(command, dir_);
             EXPECT_LT(r.code, 128) << command << ": crashed";
-            // A run file overwritten in the middle may still read if the damage is in unused
-            // space; anything else is bad input.
-            if (r.code == 0 && f.filename() == "overwritten.h5")
-                continue;
+            // Every damage is caught, in the data (Fletcher-32) or anywhere (the file's
+            // checksum), before HDF5 parses a damaged header: one such header made HDF5 loop.
             EXPECT_EQ(r.code, 2) << command << ": " << r.err;
             EXPECT_EQ(lines(r.err), 1) << command << ": " << r.err;
             EXPECT_NE(r.err.find(f.string()), std::string::npos) << command << ": " << r.err;

@@ -124,6 +124,13 @@ TEST(Checkpoint, RunFilesWithoutAControlModeReadAsPk2) {
                                  "arrest_rate", "arrest_criterion", "mass_reference_n"})
             g.removeAttr(name);
     }
+    {
+        // Files of that time had no checksum header either: blank the tag, or the edit above
+        // would (rightly) read as damage.
+        std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+        const std::string blank(32, '\0');
+        f.write(blank.data(), static_cast<std::streamsize>(blank.size()));
+    }
     const SavedRun saved = read_checkpoint(path.string());
     std::filesystem::remove(path);
     EXPECT_EQ(saved.config.control, ControlMode::pk2);
