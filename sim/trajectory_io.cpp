@@ -41,13 +41,21 @@ std::uint64_t fnv1a64(const char* data, std::size_t size, std::uint64_t h = 1469
 // before the checksum existed (HDF5 signature at byte 0) pass unchecked.
 void verify_file_checksum(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    char head[kUserBlock] = {};
-    in.read(head, kUserBlock);
+    char head[kUserBlock + 8] = {};
+    in.read(head, kUserBlock + 8);
     const std::string tag(kUserBlockTag);
     if (in.gcount() < static_cast<std::streamsize>(tag.size()) ||
-        std::string(head, tag.size()) != tag)
-        return; // no user block of ours: an older run file, or not one (HDF5 will say)
-    if (in.gcount() < static_cast<std::streamsize>(kUserBlock))
+        std::string(head, tag.size()) != tag) {
+        // HDF5 after a 512-byte user block is this format: its header must be there (a
+        // damaged one let HDF5 parse a damaged file, and loop: found by bench/fuzz.sh).
+        if (in.gcount() == static_cast<std::streamsize>(kUserBlock + 8) &&
+            std::string(head + kUserBlock, 8) == std::string("\x89HDF\r\n\x1a\n", 8))
+            throw InputError(path + ": damaged header (no checksum)");
+        return; // an older run file (HDF5 at byte 0), or not one (HDF5 will say)
+    }
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(kUserBlock));
+    if (!in)
         throw InputError(path + ": truncated (shorter than its header)");
     const std::string rest(head + tag.size(), kUserBlock - tag.size());
     unsigned long long stored = 0;
@@ -533,9 +541,11 @@ void write_run_file(const std::string& path, const ArrestRun& run, const Paramet
                 {"sliding_fraction", &RunSample::sliding_fraction},
                 {"ke_translational", &RunSample::ke_translational},
                 {"ke_rotational", &RunSample::ke_rotational}};
-            for (const auto& [name, member] : scalars)
-                write_element(obs, name, samples, dt, {},
+            for (const auto& scalar : scalars) {
+                const auto member = scalar.second; // (clang 14 cannot capture a binding)
+                write_element(obs, scalar.first, samples, dt, {},
                               [member](const RunSample& s, double* out) { *out = s.*member; });
+            }
             write_element(obs, "cauchy_stress", samples, dt, {3, 3},
                           [](const RunSample& s, double* out) { matrix_into(s.cauchy, out); });
             write_element(obs, "pk2_stress", samples, dt, {3, 3},

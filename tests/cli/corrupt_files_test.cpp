@@ -165,3 +165,21 @@ TEST_F(CorruptFiles, AFullDiskDuringACheckpointKeepsThePreviousOne) {
     EXPECT_EQ(step, 1000); // the first checkpoint, intact
     EXPECT_FALSE(tmp_left);
 }
+
+// Inputs that bench/fuzz.sh found (tests/data/fuzz/): each is bad input, read without a hang.
+TEST_F(CorruptFiles, FuzzerFindingsStayFixed) {
+    int n = 0;
+    for (const auto& entry : fs::directory_iterator(fs::path(FUZZ_DATA_DIR))) {
+        ++n;
+        const std::string f = entry.path().string();
+        for (const std::string& command :
+             {"timeout 60 " + std::string(SIMULATE_BIN) + " --resume " + f + " --out " +
+                  (dir_ / "resumed.h5").string(),
+              "timeout 60 " + std::string(POSTPROCESS_BIN) + " ensemble --resamples 100 " + f}) {
+            const Result r = run(command, dir_);
+            EXPECT_EQ(r.code, 2) << command << ": " << r.err; // 124 would be the timeout
+            EXPECT_EQ(lines(r.err), 1) << command << ": " << r.err;
+        }
+    }
+    EXPECT_GE(n, 1);
+}

@@ -8,6 +8,9 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <cstdio>
+#include <iterator>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -125,11 +128,22 @@ TEST(Checkpoint, RunFilesWithoutAControlModeReadAsPk2) {
             g.removeAttr(name);
     }
     {
-        // Files of that time had no checksum header either: blank the tag, or the edit above
-        // would (rightly) read as damage.
+        // The edit above changed the bytes: write the file's checksum header again (the
+        // format of trajectory_io.cpp: FNV-1a 64 of everything after the 512-byte user block),
+        // or it would (rightly) read as damage.
+        std::ifstream in(path, std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        in.close();
+        std::uint64_t h = 14695981039346656037ull;
+        for (std::size_t k = 512; k < bytes.size(); ++k) {
+            h ^= static_cast<unsigned char>(bytes[k]);
+            h *= 1099511628211ull;
+        }
+        char header[96];
+        const int n = std::snprintf(header, sizeof header, "flowarrest run file\nfnv1a64 %016llx\n",
+                                    static_cast<unsigned long long>(h));
         std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
-        const std::string blank(32, '\0');
-        f.write(blank.data(), static_cast<std::streamsize>(blank.size()));
+        f.write(header, n);
     }
     const SavedRun saved = read_checkpoint(path.string());
     std::filesystem::remove(path);
