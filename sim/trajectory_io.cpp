@@ -27,6 +27,7 @@ namespace {
 // are an HDF5 user block holding "flowarrest run file", then "fnv1a64 " and the FNV-1a
 // 64-bit hash of every byte after the user block; readers check it before HDF5 sees the file.
 constexpr std::size_t kUserBlock = 512;
+const std::string kHdf5Signature("\x89HDF\r\n\x1a\n", 8); // at byte 0 or after a user block
 constexpr const char* kUserBlockTag = "flowarrest run file\n";
 
 std::uint64_t fnv1a64(const char* data, std::size_t size, std::uint64_t h = 14695981039346656037ull) {
@@ -49,7 +50,7 @@ void verify_file_checksum(const std::string& path) {
         // HDF5 after a 512-byte user block is this format: its header must be there (a
         // damaged one let HDF5 parse a damaged file, and loop: found by bench/fuzz.sh).
         if (in.gcount() == static_cast<std::streamsize>(kUserBlock + 8) &&
-            std::string(head + kUserBlock, 8) == std::string("\x89HDF\r\n\x1a\n", 8))
+            std::string(head + kUserBlock, 8) == kHdf5Signature)
             throw InputError(path + ": damaged header (no checksum)");
         return; // an older run file (HDF5 at byte 0), or not one (HDF5 will say)
     }
@@ -593,7 +594,7 @@ void write_run_file(const std::string& path, const ArrestRun& run, const Paramet
     }
     {
         // The image HDF5 returns starts at the superblock; the file has its user block first.
-        if (image.size() >= 8 && std::string(image.data(), 8) == std::string("\x89HDF\r\n\x1a\n", 8))
+        if (image.size() >= 8 && std::string(image.data(), 8) == kHdf5Signature)
             image.insert(image.begin(), kUserBlock, '\0');
         std::fill(image.begin(), image.begin() + kUserBlock, '\0');
         const std::uint64_t h = fnv1a64(image.data() + kUserBlock, image.size() - kUserBlock);
@@ -629,12 +630,11 @@ bool is_hdf5_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     char head[kUserBlock + 8] = {};
     in.read(head, sizeof head);
-    const std::string signature("\x89HDF\r\n\x1a\n", 8);
     const auto got = in.gcount();
     // HDF5's signature is at byte 0, or after a user block (ours: 512 bytes).
-    return (got >= 8 && std::string(head, 8) == signature) ||
+    return (got >= 8 && std::string(head, 8) == kHdf5Signature) ||
            (got >= static_cast<std::streamsize>(sizeof head) &&
-            std::string(head + kUserBlock, 8) == signature);
+            std::string(head + kUserBlock, 8) == kHdf5Signature);
 }
 
 RunRecord read_run_record(const std::string& path) {
