@@ -7,12 +7,17 @@ target_include_directories(flowarrest_cli PUBLIC
 target_link_libraries(flowarrest_cli PUBLIC Boost::program_options
     PRIVATE flowarrest_warnings flowarrest_optimise)
 
+# simulate's options (also used by the tests and the scene fuzzer).
+add_library(flowarrest_simulate_options STATIC simulate_options.cpp)
+target_link_libraries(flowarrest_simulate_options PUBLIC flowarrest::sim flowarrest_cli
+    PRIVATE flowarrest_warnings flowarrest_optimise)
+
 add_executable(postprocess postprocess.cpp postprocess_commands.cpp)
 target_link_libraries(postprocess PRIVATE flowarrest::analysis flowarrest::sim flowarrest_cli
     flowarrest_warnings flowarrest_optimise)
 
 add_executable(simulate simulate.cpp)
-target_link_libraries(simulate PRIVATE flowarrest::sim flowarrest_cli OpenMP::OpenMP_CXX
+target_link_libraries(simulate PRIVATE flowarrest_simulate_options OpenMP::OpenMP_CXX
     flowarrest_warnings flowarrest_optimise)
 
 add_executable(tabulate tabulate.cpp)

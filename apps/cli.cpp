@@ -4,6 +4,7 @@
 
 #include <boost/program_options/errors.hpp>
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -58,8 +59,28 @@ void write_output(const std::string& path, const std::string& text) {
     }
 }
 
+std::string_view placeholder_in(std::string_view text) {
+    for (std::size_t open = text.find('%'); open != std::string_view::npos;
+         open = text.find('%', open + 1)) {
+        std::size_t end = open + 1;
+        while (end < text.size() && (std::isalnum(static_cast<unsigned char>(text[end])) ||
+                                     text[end] == '_'))
+            ++end;
+        if (end > open + 1 && end < text.size() && text[end] == '%')
+            return text.substr(open, end - open + 1);
+    }
+    return {};
+}
+
 int run_main(const std::string& program, int (*body)(int, char**), int argc, char** argv) {
     try {
+        // Boost.Program_options loops forever formatting an error about a token that holds one
+        // of its own placeholders (found by the scene fuzzer): refuse such arguments first.
+        for (int i = 1; i < argc; ++i)
+            if (const auto p = placeholder_in(argv[i]); !p.empty())
+                throw UsageError("argument " + std::to_string(i) + " ('" + argv[i] +
+                                 "'): a %name% sequence (" + std::string(p) +
+                                 ") is not accepted in arguments");
         return body(argc, argv);
     } catch (const UsageError& e) {
         print_error(program, e.what());

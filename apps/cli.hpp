@@ -3,6 +3,7 @@
 // codes, exact number formatting and atomic output.
 //   exit 0: success; 2: usage or configuration error; 1: runtime, numerical or I/O failure.
 #include <string>
+#include <string_view>
 
 namespace flowarrest::cli {
 
@@ -27,6 +28,11 @@ std::string format_number(double value);
 // Writes text to path atomically (path.tmp, then rename), or to stdout when path is "-".
 // Throws IoError.
 void write_output(const std::string& path, const std::string& text);
+
+// The first %name% sequence in text (letters, digits, _), or empty. Boost.Program_options
+// cannot format an error about a token that contains one (it loops), so input with one is
+// refused before it is parsed.
+std::string_view placeholder_in(std::string_view text);
 
 // Runs body, mapping exceptions to the error line and exit code.
 int run_main(const std::string& program, int (*body)(int, char**), int argc, char** argv);

@@ -74,8 +74,9 @@ add_executable(corrupt_files_test cli/corrupt_files_test.cpp)
 target_link_libraries(corrupt_files_test PRIVATE flowarrest::sim GTest::gtest GTest::gtest_main flowarrest_warnings)
 target_compile_definitions(corrupt_files_test PRIVATE SIMULATE_BIN="$<TARGET_FILE:simulate>"
                            POSTPROCESS_BIN="$<TARGET_FILE:postprocess>"
+                           TABULATE_BIN="$<TARGET_FILE:tabulate>"
                            FUZZ_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/fuzz")
-add_dependencies(corrupt_files_test simulate postprocess)
+add_dependencies(corrupt_files_test simulate postprocess tabulate)
 gtest_discover_tests(corrupt_files_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 target_include_directories(corrupt_files_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(corrupt_files_test PRIVATE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})

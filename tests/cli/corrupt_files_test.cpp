@@ -167,19 +167,42 @@ TEST_F(CorruptFiles, AFullDiskDuringACheckpointKeepsThePreviousOne) {
 }
 
 // Inputs that bench/fuzz.sh found (tests/data/fuzz/): each is bad input, read without a hang.
+// Inputs the fuzzers (bench/fuzz.sh) found crashing or hanging a reader, kept in
+// tests/data/fuzz/: run files (*.h5) go to --resume and ensemble, scenes (*.ini) to --scene.
 TEST_F(CorruptFiles, FuzzerFindingsStayFixed) {
     int n = 0;
     for (const auto& entry : fs::directory_iterator(fs::path(FUZZ_DATA_DIR))) {
         ++n;
         const std::string f = entry.path().string();
-        for (const std::string& command :
-             {"timeout 60 " + std::string(SIMULATE_BIN) + " --resume " + f + " --out " +
-                  (dir_ / "resumed.h5").string(),
-              "timeout 60 " + std::string(POSTPROCESS_BIN) + " ensemble --resamples 100 " + f}) {
+        std::vector<std::string> commands;
+        if (entry.path().extension() == ".ini")
+            commands = {"timeout 60 " + std::string(SIMULATE_BIN) + " --scene " + f +
+                        " --n 20 --t-max 1"};
+        else
+            commands = {"timeout 60 " + std::string(SIMULATE_BIN) + " --resume " + f + " --out " +
+                            (dir_ / "resumed.h5").string(),
+                        "timeout 60 " + std::string(POSTPROCESS_BIN) + " ensemble --resamples 100 " +
+                            f};
+        for (const std::string& command : commands) {
             const Result r = run(command, dir_);
             EXPECT_EQ(r.code, 2) << command << ": " << r.err; // 124 would be the timeout
             EXPECT_EQ(lines(r.err), 1) << command << ": " << r.err;
         }
     }
-    EXPECT_GE(n, 1);
+    EXPECT_GE(n, 2);
+}
+
+// Boost.Program_options loops forever formatting an error about a token holding one of its
+// placeholders (%value%, %original_token%, ...): every CLI must refuse it in one line.
+TEST_F(CorruptFiles, PlaceholderSequencesInArgumentsAreRefusedNotLoopedOn) {
+    for (const std::string& command :
+         {"timeout 60 " + std::string(SIMULATE_BIN) + " --x%original_token%",
+          "timeout 60 " + std::string(SIMULATE_BIN) + " --n 5%value%",
+          "timeout 60 " + std::string(POSTPROCESS_BIN) + " ensemble --resamples 1%value% x.tsv",
+          "timeout 60 " + std::string(TABULATE_BIN) + " --x%canonical_option% a b"}) {
+        const Result r = run(command, dir_);
+        EXPECT_EQ(r.code, 2) << command << ": " << r.err;
+        EXPECT_EQ(lines(r.err), 1) << command << ": " << r.err;
+        EXPECT_NE(r.err.find("%name%"), std::string::npos) << r.err;
+    }
 }

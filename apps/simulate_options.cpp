@@ -1,0 +1,246 @@
+// simulate's options and their conversion to a RunConfig (apps/simulate_options.hpp).
+#include "apps/simulate_options.hpp"
+
+#include "apps/cli.hpp"
+#include "common/errors.hpp"
+
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <utility>
+
+namespace po = boost::program_options;
+
+namespace flowarrest::cli {
+
+namespace {
+
+po::options_description model_options(sim::RunConfig& c, std::uint64_t& seed) {
+    po::options_description d("Options (units: d, m, tau0 = sqrt(m/k_n), stresses k_n/d)");
+    auto& ct = c.sim.contact;
+    d.add_options()("n", po::value<long>(&c.n)->default_value(1000),
+                    "particles (paper: 10000; 1000 here for a first try)")(
+        "mu-s", po::value<double>(&ct.mu_s)->default_value(1.0),
+        "Coulomb friction coefficient, >= 0")(
+        "tau", po::value<double>(&c.tau_a)->default_value(0.0),
+        "applied shear stress tau_a, xy (Cauchy under mixed and cauchy control: mu = tau/p_a)")(
+        "p", po::value<double>(&c.p_a)->default_value(1e-4), "applied pressure p_a (paper 1e-4)")(
+        "phi0", po::value<double>(&c.phi0)->default_value(0.05),
+        "initial packing fraction (paper 0.05)")(
+        "dt", po::value<double>(&c.sim.dt)->default_value(0.02), "time step (paper 0.02)")(
+        "seed", po::value<std::uint64_t>(&seed)->default_value(1),
+        "seed of diameters and positions")("t-max", po::value<double>(&c.t_max)->default_value(2e5),
+                                           "end time if no arrest (paper 2e5 = 1e7 steps)")(
+        "width", po::value<double>(&c.width)->default_value(0.1),
+        "polydispersity: D in [(1-w), (1+w)]")(
+        "k-t-ratio", po::value<double>()->default_value(2.0 / 7.0),
+        "k_t / k_n")("gamma-n", po::value<double>(&ct.gamma_n)->default_value(0.1118),
+                     "normal damping rate (e_n = 0.88)")("gamma-t-ratio",
+                                                         po::value<double>()->default_value(0.5),
+                                                         "gamma_t / gamma_n (LAMMPS default 1/2)")(
+        "torque-arm", po::value<std::string>()->default_value("radius"),
+        "radius (LAMMPS) or contact_point")(
+        "skin", po::value<double>(&c.sim.skin)->default_value(0.2), "neighbour skin")(
+        "cell-mass-factor", po::value<double>(&c.cell_mass_factor)->default_value(0.3, "0.3"),
+        "W of the shear (non-volume) cell modes, in units of N m l^2")(
+        "mass-reference-n", po::value<long>(&c.mass_reference_n)->default_value(1000),
+        "l in the cell masses' unit N m l^2 is the jammed edge of this many particles (masses "
+        "~ N, response times independent of N); 0 = this run's N (masses ~ N^(5/3))")(
+        "cell-damping", po::value<double>(&c.cell_damping)->default_value(0.0),
+        "cell drag rate, 1/tau0")(
+        "control", po::value<std::string>()->default_value("mixed"),
+        "stress control: pk2 (Parrinello-Rahman, PK2 deviator, see --reference), cauchy "
+        "(all six components, Cauchy), mixed (volume on p, xy tilt on sigma_xy, shape held)")(
+        "volume-mass-factor", po::value<double>(&c.volume_mass_factor)->default_value(0.01, "0.01"),
+        "mass W_v of the isotropic (volume) cell mode, in units of N m l^2")(
+        "volume-damping", po::value<double>(&c.volume_damping)->default_value(0.0),
+        "drag on the volume mode only, 1/tau0 (with --volume-quench first: once it has fired)")(
+        "volume-quench", po::value<std::string>()->default_value("first"),
+        "zero the volume rate when it opposes its driving force (FIRE power test): off, "
+        "first (the first --volume-quench-count overshoots: the collapse and its bounce) or "
+        "always")("volume-quench-count", po::value<long>(&c.volume_quench_count)->default_value(2),
+                  "overshoots quenched under --volume-quench first")(
+        "reference", po::value<std::string>()->default_value("fixed"),
+        "PK2 reference cell (control pk2): fixed, flip_consistent, reset_every, current")(
+        "reference-reset", po::value<long>(&c.reference_reset_interval)->default_value(1000),
+        "steps, for reset_every")("gamma-dot-min",
+                                  po::value<double>(&c.arrest.gamma_dot_min)->default_value(1e-9),
+                                  "arrest threshold (paper 1e-9)")(
+        "arrest-rate", po::value<std::string>()->default_value("deviatoric"),
+        "strain rate the arrest test reads: full sqrt(2 D:D) or deviatoric sqrt(2 D':D')")(
+        "arrest-criterion", po::value<std::string>()->default_value("sustained"),
+        "sustained (t_c = start of the first --sustain-time below the threshold) or "
+        "first_crossing (the PRL: the first time below)")(
+        "sustain-time", po::value<double>(&c.arrest.sustain_time)->default_value(100.0),
+        "tau0 the rate must stay below the threshold (sustained criterion)")(
+        "hold-time", po::value<double>(&c.hold_time)->default_value(0.0),
+        "keep running this long after t_c")(
+        "runaway-stretch", po::value<double>(&c.runaway_stretch)->default_value(8.0),
+        "end a flowing run, censored, once the cell's largest/smallest singular value "
+        "ratio exceeds this")("sampling", po::value<std::string>()->default_value("log"),
+                              "time series grid: log or linear")(
+        "samples-per-decade", po::value<double>(&c.samples_per_decade)->default_value(20.0),
+        "log sampling")(
+        "sample-interval", po::value<double>(&c.sample_interval)->default_value(100.0),
+        "linear sampling, tau0")("mu-window", po::value<double>(&c.mu_window)->default_value(100.0),
+                                 "mean mu over this window before t_c")(
+        "threads", po::value<int>()->default_value(1),
+        "OpenMP threads (results are identical for any count)")(
+        "out", po::value<std::string>(),
+        "write the run file (HDF5, H5MD layout; docs/simulate.md)")(
+        "timeseries", po::value<std::string>(), "write the time series to this TSV file")(
+        "dump", po::value<std::string>(),
+        "trajectory in extended XYZ (OVITO), a frame per time-series sample")(
+        "header", "print the TSV header line before the record")(
+        "progress", "progress with ETA on stderr (default: when stderr is a terminal)")(
+        "checkpoint-every", po::value<long>()->default_value(100000),
+        "steps between checkpoints written into --out (atomically)")(
+        "resume", po::value<std::string>(),
+        "continue the run saved in this file (its parameters; --t-max may extend it)");
+    return d;
+}
+
+// The value of a string option that names one of `choices`; anything else is bad input
+// naming the option and the allowed names.
+template <class E>
+E parse_choice(const po::variables_map& vm, const std::string& option,
+               std::initializer_list<std::pair<const char*, E>> choices) {
+    const std::string value = vm[option].as<std::string>();
+    std::string names;
+    for (const auto& [name, e] : choices) {
+        if (value == name)
+            return e;
+        names += (names.empty() ? "" : ", ") + std::string(name);
+    }
+    throw ConfigError("--" + option + " must be one of " + names + " (got " + value + ")");
+}
+// A choice named as the library names it (the name run files store).
+template <class E> std::pair<const char*, E> named(E e) { return {sim::to_string(e), e}; }
+
+} // namespace
+
+SimulateOptions::SimulateOptions() : general_("General"), model_(model_options(config_, seed_)) {
+    general_.add_options()("help,h", "this help")("version", "print the version")(
+        "scene", po::value<std::string>(),
+        "INI scene file with any of the options below (key = value)");
+}
+
+void SimulateOptions::parse_command_line(int argc, const char* const* argv) {
+    po::options_description all;
+    all.add(general_).add(model_);
+    po::store(po::parse_command_line(argc, argv, all), vm_);
+}
+
+void SimulateOptions::add_scene(std::istream& in, const std::string& source) {
+    std::stringstream text;
+    text << in.rdbuf();
+    std::istringstream lines(text.str());
+    long number = 0;
+    for (std::string line; std::getline(lines, line);) {
+        ++number;
+        const std::string content = line.substr(0, line.find('#')); // comments may hold anything
+        if (const auto p = placeholder_in(content); !p.empty())
+            throw ConfigError(source + " line " + std::to_string(number) + ": a %name% sequence (" +
+                              std::string(p) + ") is not accepted");
+    }
+    text.clear(); // an empty scene sets failbit on the copy
+    text.seekg(0);
+    try {
+        const auto parsed = po::parse_config_file(text, model_, false);
+        po::variables_map scene_only; // converts every value, even those the command line overrides
+        po::store(parsed, scene_only);
+        po::store(parsed, vm_); // values already given on the command line win
+    } catch (const po::error& e) {
+        throw ConfigError(source + ": " + e.what());
+    }
+}
+
+void SimulateOptions::add_scene_file(const std::string& path) {
+    std::ifstream in(path);
+    if (!in)
+        throw ConfigError("scene " + path + ": cannot open for reading");
+    add_scene(in, "scene " + path);
+}
+
+void SimulateOptions::finish() {
+    po::notify(vm_);
+    config_.seed = seed_;
+    auto& ct = config_.sim.contact;
+    ct.k_t = vm_["k-t-ratio"].as<double>() * ct.k_n;
+    ct.gamma_t = vm_["gamma-t-ratio"].as<double>() * ct.gamma_n;
+    ct.torque_arm = parse_choice<sim::TorqueArm>(
+        vm_, "torque-arm",
+        {{"radius", sim::TorqueArm::radius}, {"contact_point", sim::TorqueArm::contact_point}});
+    using sim::ArrestCriterion, sim::ArrestRate, sim::ControlMode, sim::ReferencePolicy,
+        sim::VolumeQuench;
+    config_.reference = parse_choice<ReferencePolicy>(
+        vm_, "reference",
+        {named(ReferencePolicy::fixed), named(ReferencePolicy::flip_consistent),
+         named(ReferencePolicy::reset_every), named(ReferencePolicy::current)});
+    config_.control = parse_choice<ControlMode>(
+        vm_, "control",
+        {named(ControlMode::pk2), named(ControlMode::cauchy), named(ControlMode::mixed)});
+    config_.volume_quench = parse_choice<VolumeQuench>(
+        vm_, "volume-quench",
+        {named(VolumeQuench::off), named(VolumeQuench::first), named(VolumeQuench::always)});
+    config_.arrest.rate = parse_choice<ArrestRate>(
+        vm_, "arrest-rate", {named(ArrestRate::full), named(ArrestRate::deviatoric)});
+    config_.arrest.criterion = parse_choice<ArrestCriterion>(
+        vm_, "arrest-criterion",
+        {named(ArrestCriterion::sustained), named(ArrestCriterion::first_crossing)});
+    config_.sampling = parse_choice<sim::Sampling>(
+        vm_, "sampling", {{"log", sim::Sampling::logarithmic}, {"linear", sim::Sampling::linear}});
+}
+
+sim::ParameterList parameter_list(const sim::RunConfig& c) {
+    const auto& ct = c.sim.contact;
+    auto f = [](double v) { return format_number(v); };
+    return {{"n", std::to_string(c.n)},
+            {"width", f(c.width)},
+            {"phi0", f(c.phi0)},
+            {"seed", std::to_string(c.seed)},
+            {"mu_s", f(ct.mu_s)},
+            {"k_n", f(ct.k_n)},
+            {"k_t", f(ct.k_t)},
+            {"gamma_n", f(ct.gamma_n)},
+            {"gamma_t", f(ct.gamma_t)},
+            {"torque_arm", ct.torque_arm == sim::TorqueArm::radius ? "radius" : "contact_point"},
+            {"dt", f(c.sim.dt)},
+            {"skin", f(c.sim.skin)},
+            {"sort_interval", std::to_string(c.sim.sort_interval)},
+            {"drag", f(c.sim.drag)},
+            {"finite_check_interval", std::to_string(c.sim.finite_check_interval)},
+            {"max_overlap_ratio", f(c.sim.max_overlap_ratio)},
+            {"p_a", f(c.p_a)},
+            {"tau_a", f(c.tau_a)},
+            {"cell_mass_factor", f(c.cell_mass_factor)},
+            {"cell_mass", f(sim::ArrestRun::cell_mass(c))},
+            {"mass_reference_n", std::to_string(c.mass_reference_n)},
+            {"cell_damping", f(c.cell_damping)},
+            {"reference", sim::to_string(c.reference)},
+            {"reference_reset_interval", std::to_string(c.reference_reset_interval)},
+            {"control", sim::to_string(c.control)},
+            {"volume_mass_factor", f(c.volume_mass_factor)},
+            {"volume_mass", f(sim::ArrestRun::volume_mass(c))},
+            {"volume_damping", f(c.volume_damping)},
+            {"volume_quench", sim::to_string(c.volume_quench)},
+            {"volume_quench_count", std::to_string(c.volume_quench_count)},
+            {"t_max", f(c.t_max)},
+            {"hold_time", f(c.hold_time)},
+            {"runaway_width_factor", f(c.runaway_width_factor)},
+            {"runaway_stretch", f(c.runaway_stretch)},
+            {"gamma_dot_min", f(c.arrest.gamma_dot_min)},
+            {"mobile_gamma_dot", f(c.arrest.mobile_gamma_dot)},
+            {"mobile_phi", f(c.arrest.mobile_phi)},
+            {"sustain_time", f(c.arrest.sustain_time)},
+            {"arrest_rate", sim::to_string(c.arrest.rate)},
+            {"arrest_criterion", sim::to_string(c.arrest.criterion)},
+            {"mu_window", f(c.mu_window)},
+            {"mu_every", std::to_string(c.mu_every)},
+            {"sampling", c.sampling == sim::Sampling::linear ? "linear" : "log"},
+            {"samples_per_decade", f(c.samples_per_decade)},
+            {"sample_interval", f(c.sample_interval)}};
+}
+
+
+} // namespace flowarrest::cli
