@@ -38,9 +38,11 @@ target_compile_options(flowarrest_warnings INTERFACE
 
 # Release flags: no -ffast-math, and no contraction of a*b+c into FMA, so that results stay
 # IEEE, bit-identical for any thread count, and the same with and without -march=native.
+# -fno-math-errno: sqrt need not set errno (nothing reads it), which lets the contact kernel's
+# loop vectorise; it changes no result.
 add_library(flowarrest_optimise INTERFACE)
 target_compile_options(flowarrest_optimise INTERFACE
-    -ffp-contract=off
+    -ffp-contract=off -fno-math-errno
     $<$<CONFIG:Release>:-O3>
     $<$<AND:$<CONFIG:Release>,$<BOOL:${FLOWARREST_NATIVE}>>:-march=native>)
 

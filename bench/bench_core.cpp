@@ -4,7 +4,7 @@
 // force loop, neighbor builds and integration go to stderr.
 //
 //   bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] [--seed SEED]
-//              [--driver prescribed|stress]
+//              [--driver prescribed|stress] [--kernel compact|reference]
 #include "sim/arrest_run.hpp"
 #include "sim/cell_driver.hpp"
 #include "sim/cell_dynamics.hpp"
@@ -33,6 +33,7 @@ struct Options {
     int repeat = 1;
     unsigned long seed = 1;
     std::string driver = "prescribed"; // or "stress": Parrinello-Rahman at the measured stress
+    std::string kernel = "compact";    // or "reference" (the one-pass kernel, same bits)
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -64,9 +65,11 @@ Options parse(int argc, char** argv) {
                 o.seed = std::stoul(value());
             else if (arg == "--driver")
                 o.driver = value();
+            else if (arg == "--kernel")
+                o.kernel = value();
             else if (arg == "--help") {
                 std::puts("bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] "
-                          "[--seed SEED] [--driver prescribed|stress]");
+                          "[--seed SEED] [--driver prescribed|stress] [--kernel compact|reference]");
                 std::exit(0);
             } else
                 usage_error("unknown option " + arg);
@@ -84,6 +87,8 @@ Options parse(int argc, char** argv) {
         o.steps = o.n >= 10000 ? 5000 : 20000;
     if (o.driver != "prescribed" && o.driver != "stress")
         usage_error("--driver must be prescribed or stress (got " + o.driver + ")");
+    if (o.kernel != "compact" && o.kernel != "reference")
+        usage_error("--kernel must be compact or reference (got " + o.kernel + ")");
     return o;
 }
 
@@ -116,6 +121,8 @@ int main(int argc, char** argv) {
         Simulation sim(
             std::move(particles), cell, params,
             std::make_unique<PrescribedDeformation>(PrescribedDeformation::isotropic(-rate)));
+        sim.set_force_kernel(o.kernel == "compact" ? ForceKernel::compact
+                                                   : ForceKernel::reference);
         sim.run(compress_steps);
         sim.set_driver(std::make_unique<PrescribedDeformation>(PrescribedDeformation::none()));
         sim.set_drag(0.05);
@@ -154,9 +161,9 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
         std::fprintf(
             stderr,
-            "bench_core: driver %s; phi %.4f; listed pairs per particle %.3f; seconds in forces "
+            "bench_core: kernel %s; driver %s; phi %.4f; listed pairs per particle %.3f; seconds in forces "
             "%.3f, neighbors %.3f, integration %.3f\n",
-            o.driver.c_str(), packing_fraction(sim.particles(), sim.cell()),
+            o.kernel.c_str(), o.driver.c_str(), packing_fraction(sim.particles(), sim.cell()),
             static_cast<double>(sim.pairs().size()) / static_cast<double>(o.n),
             after.forces - before.forces, after.neighbors - before.neighbors,
             after.integration - before.integration);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 namespace flowarrest::sim {
 
@@ -15,10 +16,11 @@ namespace {
 // Rows per reduction block: fixed, so that sums do not depend on the thread count.
 constexpr std::size_t kRowBlock = 64;
 
+// The reference kernel: one pass over the listed pairs, a branch on contact for each.
 // kScatter: add each pair force to both particles at once (one thread). Otherwise store it
 // per pair for the gather pass. Both orders of summation are the same (see gather below).
 template <bool kFriction, bool kScatter>
-void pair_forces_for_rows(const ContactParams& params_in, const Mat3& L_in,
+void pair_forces_for_rows_reference(const ContactParams& params_in, const Mat3& L_in,
                           const ImageShifts& shifts, const PairList& pairs,
                           std::vector<TangentialSpring>& springs, double dt, const Particles& pt,
                           Particles& pt_out, ForceScratch& scratch, std::size_t row_begin,
@@ -113,6 +115,235 @@ void pair_forces_for_rows(const ContactParams& params_in, const Mat3& L_in,
     block_sums = sums;
 }
 
+// The compacting kernel (the default). Pass 1 runs over the block's listed pairs without a
+// branch: it computes r_ij and keeps the touching pairs in a compact list (about half of the
+// listed pairs touch in a dense packing, so the reference kernel's contact branch is
+// mispredicted often). Pass 2 computes the contact forces over that list. Contacts stay in
+// pair order, so every sum is taken in the reference kernel's order: the results are the
+// same bit for bit.
+template <bool kFriction, bool kScatter>
+void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_in,
+                                  const ImageShifts& shifts, const PairList& pairs,
+                                  std::vector<TangentialSpring>& springs, double dt,
+                                  const Particles& pt, Particles& pt_out, ForceScratch& scratch,
+                                  std::size_t row_begin, std::size_t row_end,
+                                  ForceSums& block_sums) {
+    const ContactParams params = params_in;
+    const Mat3 L = L_in;
+    const bool affine = !L.isZero(0.0);
+    ForceSums sums = block_sums;
+    const auto p_begin = static_cast<std::size_t>(pairs.row_start[row_begin]);
+    const auto p_end = static_cast<std::size_t>(pairs.row_start[row_end]);
+    // The compact list of this block lives in [p_begin, p_begin + count) of the scratch
+    // arrays, so blocks on different threads never share an entry.
+    std::int32_t* const touch_pair = scratch.touch_pair.data();
+    std::int32_t* const touch_row = scratch.touch_row.data();
+    Vec3* const touch_r = scratch.touch_r.data();
+    double* const touch_r_sq = scratch.touch_r_sq.data();
+    const std::int32_t* const pair_j = pairs.j.data();
+    const std::uint8_t* const pair_image = pairs.image.data();
+    const Vec3* const x = pt.x.data();
+    const double* const radius = pt.radius.data();
+    std::size_t k = p_begin;
+    for (std::size_t i = row_begin; i < row_end; ++i) {
+        const Vec3 x_i = x[i];
+        const double r_i = radius[i];
+        const auto row_end_p = static_cast<std::size_t>(pairs.row_start[i + 1]);
+        for (auto p = static_cast<std::size_t>(pairs.row_start[i]); p < row_end_p; ++p) {
+            const auto j = static_cast<std::size_t>(pair_j[p]);
+            const Vec3 r_ij = x_i - x[j] - shifts.shift[pair_image[p]];
+            const double r_sq = r_ij.squaredNorm();
+            const double radius_sum = r_i + radius[j];
+            const bool touching = !(r_sq >= radius_sum * radius_sum);
+            touch_pair[k] = static_cast<std::int32_t>(p);
+            touch_row[k] = static_cast<std::int32_t>(i);
+            touch_r[k] = r_ij;
+            touch_r_sq[k] = r_sq;
+            k += touching ? 1 : 0;
+            if constexpr (kFriction) { // contact lost: erase history (a select, not a branch)
+                Vec3& xi = springs[p].xi;
+                xi = Vec3(touching ? xi.x() : 0.0, touching ? xi.y() : 0.0,
+                          touching ? xi.z() : 0.0);
+            }
+        }
+    }
+    const std::size_t k_end = k;
+    if constexpr (!kScatter) { // the gather reads every pair: untouched ones carry zero
+        std::fill(scratch.pair_force.begin() + static_cast<std::ptrdiff_t>(p_begin),
+                  scratch.pair_force.begin() + static_cast<std::ptrdiff_t>(p_end), Vec3::Zero());
+        if constexpr (kFriction) {
+            std::fill(scratch.pair_torque_i.begin() + static_cast<std::ptrdiff_t>(p_begin),
+                      scratch.pair_torque_i.begin() + static_cast<std::ptrdiff_t>(p_end),
+                      Vec3::Zero());
+            std::fill(scratch.pair_torque_j.begin() + static_cast<std::ptrdiff_t>(p_begin),
+                      scratch.pair_torque_j.begin() + static_cast<std::ptrdiff_t>(p_end),
+                      Vec3::Zero());
+        }
+    }
+    // Pass 2a: the contact forces over the compact list, vectorised (omp simd): plain doubles
+    // gathered from the particle arrays, each operation in the order of contact_force(), so
+    // that every lane rounds as the reference kernel does. Results go to per-contact arrays.
+    double* const out_f = scratch.touch_force.data();  // 3 per contact
+    double* const out_t = scratch.touch_torque.data(); // n x F_t, 3 per contact
+    double* const out_arm = scratch.touch_arm.data();  // arm_i, arm_j
+    double* const out_e = scratch.touch_energy.data();
+    double* const out_ratio = scratch.touch_ratio.data();
+    std::int32_t* const out_slide = scratch.touch_sliding.data();
+    double* const out_xi = scratch.touch_spring.data(); // 3 per contact
+    static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(TangentialSpring) == sizeof(Vec3),
+                  "the kernel reads Vec3 arrays as packed doubles");
+    const auto* const u = reinterpret_cast<const double*>(pt.u.data());
+    const auto* const w = reinterpret_cast<const double*>(pt.omega.data());
+    const double* const mass = pt.mass.data();
+    const auto* const rv = reinterpret_cast<const double*>(touch_r);
+    const auto* const xi_all = reinterpret_cast<const double*>(springs.data()); // empty: mu_s = 0
+    const double k_n = params.k_n, k_t = params.k_t, gamma_n = params.gamma_n,
+                 gamma_t = params.gamma_t, mu_s = params.mu_s;
+    // arm = R - shrink delta: shrink 0 gives R exactly (the radius arm), 0.5 the contact point.
+    const double arm_shrink = params.torque_arm == TorqueArm::radius ? 0.0 : 0.5;
+    const double L00 = L(0, 0), L01 = L(0, 1), L02 = L(0, 2), L10 = L(1, 0), L11 = L(1, 1),
+                 L12 = L(1, 2), L20 = L(2, 0), L21 = L(2, 1), L22 = L(2, 2);
+    // The affine term is a template flag: GCC 12 vectorises no select on a loop invariant.
+    auto pass_2a = [=](auto affine_flag) {
+    constexpr bool kAffine = decltype(affine_flag)::value;
+#pragma omp simd
+    for (std::size_t q = p_begin; q < k_end; ++q) {
+        const auto p = static_cast<std::size_t>(touch_pair[q]);
+        const auto i = static_cast<std::size_t>(touch_row[q]);
+        const auto j = static_cast<std::size_t>(pair_j[p]);
+        const double rx = rv[3 * q], ry = rv[3 * q + 1], rz = rv[3 * q + 2];
+        const double radius_sum = radius[i] + radius[j];
+        const double r = std::sqrt(touch_r_sq[q]);
+        const double nx = rx / r, ny = ry / r, nz = rz / r;
+        const double delta = radius_sum - r;
+        double vx = u[3 * i] - u[3 * j], vy = u[3 * i + 1] - u[3 * j + 1],
+               vz = u[3 * i + 2] - u[3 * j + 2];
+        if constexpr (kAffine) {
+            vx = vx + ((L00 * rx + L01 * ry) + L02 * rz);
+            vy = vy + ((L10 * rx + L11 * ry) + L12 * rz);
+            vz = vz + ((L20 * rx + L21 * ry) + L22 * rz);
+        }
+        const double m_i = mass[i], m_j = mass[j];
+        const double m_eff = m_i * m_j / (m_i + m_j);
+        double energy = 0.5 * k_n * delta * delta;
+        const double v_n = (vx * nx + vy * ny) + vz * nz;
+        const double f_n = k_n * delta - m_eff * gamma_n * v_n;
+        double fx = f_n * nx, fy = f_n * ny, fz = f_n * nz;
+        if constexpr (kFriction) {
+            const double arm_i = radius[i] - arm_shrink * delta;
+            const double arm_j = radius[j] - arm_shrink * delta;
+            const double vtx = vx - v_n * nx, vty = vy - v_n * ny, vtz = vz - v_n * nz;
+            const double ox = arm_i * w[3 * i] + arm_j * w[3 * j];
+            const double oy = arm_i * w[3 * i + 1] + arm_j * w[3 * j + 1];
+            const double oz = arm_i * w[3 * i + 2] + arm_j * w[3 * j + 2];
+            const double vrx = vtx + (ny * oz - nz * oy);
+            const double vry = vty + (nz * ox - nx * oz);
+            const double vrz = vtz + (nx * oy - ny * ox);
+            // Indexed, not through a pointer xi_all + 3 p: GCC 12 gathers only the former.
+            double sx = xi_all[3 * p] + vrx * dt, sy = xi_all[3 * p + 1] + vry * dt,
+                   sz = xi_all[3 * p + 2] + vrz * dt;
+            const double sn = (sx * nx + sy * ny) + sz * nz;
+            sx = sx - sn * nx;
+            sy = sy - sn * ny;
+            sz = sz - sn * nz;
+            const double damp = m_eff * gamma_t;
+            double ftx = -k_t * sx - damp * vrx, fty = -k_t * sy - damp * vry,
+                   ftz = -k_t * sz - damp * vrz;
+            const double f_t_sq = (ftx * ftx + fty * fty) + ftz * ftz;
+            const double cap = mu_s * std::abs(f_n);
+            const bool sliding = f_t_sq > cap * cap;
+            { // Coulomb cap, applied lane by lane with selects
+                const double ratio = cap / std::sqrt(f_t_sq);
+                const double dpf = damp / k_t;
+                const double dx = dpf * vrx, dy = dpf * vry, dz = dpf * vrz;
+                sx = sliding ? ratio * (sx + dx) - dx : sx;
+                sy = sliding ? ratio * (sy + dy) - dy : sy;
+                sz = sliding ? ratio * (sz + dz) - dz : sz;
+                ftx = sliding ? ftx * ratio : ftx;
+                fty = sliding ? fty * ratio : fty;
+                ftz = sliding ? ftz * ratio : ftz;
+            }
+            // The new spring goes back to springs[p] in pass 2b: GCC 12 does not vectorise a
+            // scattered store, and pairs are unique, so the order does not matter.
+            out_xi[3 * q] = sx;
+            out_xi[3 * q + 1] = sy;
+            out_xi[3 * q + 2] = sz;
+            fx = fx + ftx;
+            fy = fy + fty;
+            fz = fz + ftz;
+            out_t[3 * q] = ny * ftz - nz * fty;
+            out_t[3 * q + 1] = nz * ftx - nx * ftz;
+            out_t[3 * q + 2] = nx * fty - ny * ftx;
+            out_arm[2 * q] = arm_i;
+            out_arm[2 * q + 1] = arm_j;
+            out_slide[q] = sliding ? 1 : 0;
+            energy = energy + 0.5 * k_t * ((sx * sx + sy * sy) + sz * sz);
+        }
+        out_f[3 * q] = fx;
+        out_f[3 * q + 1] = fy;
+        out_f[3 * q + 2] = fz;
+        out_e[q] = energy;
+        out_ratio[q] = delta / radius_sum;
+    }
+    };
+    if (affine)
+        pass_2a(std::true_type{});
+    else
+        pass_2a(std::false_type{});
+    // Pass 2b, in contact order: add to the particles (or store per pair for the gather) and
+    // to the block's sums.
+    for (k = p_begin; k < k_end; ++k) {
+        const auto p = static_cast<std::size_t>(touch_pair[k]);
+        const auto i = static_cast<std::size_t>(touch_row[k]);
+        const auto j = static_cast<std::size_t>(pair_j[p]);
+        const Vec3 force(out_f[3 * k], out_f[3 * k + 1], out_f[3 * k + 2]);
+        if constexpr (kFriction) {
+            const Vec3 n_cross_ft(out_t[3 * k], out_t[3 * k + 1], out_t[3 * k + 2]);
+            if constexpr (kScatter) {
+                pt_out.torque[i] -= out_arm[2 * k] * n_cross_ft;
+                pt_out.torque[j] -= out_arm[2 * k + 1] * n_cross_ft;
+            } else {
+                scratch.pair_torque_i[p] = -out_arm[2 * k] * n_cross_ft;
+                scratch.pair_torque_j[p] = -out_arm[2 * k + 1] * n_cross_ft;
+            }
+            sums.sliding += out_slide[k];
+            springs[p].xi = Vec3(out_xi[3 * k], out_xi[3 * k + 1], out_xi[3 * k + 2]);
+        }
+        if constexpr (kScatter) {
+            pt_out.force[i] += force;
+            pt_out.force[j] -= force;
+        } else {
+            scratch.pair_force[p] = force;
+        }
+        sums.virial.noalias() += touch_r[k] * force.transpose();
+        sums.potential_energy += out_e[k];
+        ++sums.contacts;
+        const double ratio = out_ratio[k];
+        if (ratio > sums.max_overlap_ratio) {
+            sums.max_overlap_ratio = ratio;
+            sums.max_overlap_i = static_cast<int>(i);
+            sums.max_overlap_j = static_cast<int>(j);
+        }
+    }
+    block_sums = sums;
+}
+
+template <bool kFriction, bool kScatter>
+void pair_forces_for_rows(ForceKernel kernel, const ContactParams& params, const Mat3& L,
+                          const ImageShifts& shifts, const PairList& pairs,
+                          std::vector<TangentialSpring>& springs, double dt, const Particles& pt,
+                          Particles& pt_out, ForceScratch& scratch, std::size_t row_begin,
+                          std::size_t row_end, ForceSums& block_sums) {
+    if (kernel == ForceKernel::compact)
+        pair_forces_for_rows_compact<kFriction, kScatter>(params, L, shifts, pairs, springs, dt,
+                                                          pt, pt_out, scratch, row_begin,
+                                                          row_end, block_sums);
+    else
+        pair_forces_for_rows_reference<kFriction, kScatter>(params, L, shifts, pairs, springs,
+                                                            dt, pt, pt_out, scratch, row_begin,
+                                                            row_end, block_sums);
+}
+
 void add_block(ForceSums& total, const ForceSums& block) {
     total.virial += block.virial;
     total.potential_energy += block.potential_energy;
@@ -141,6 +372,20 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
     const Mat3& L = cell.velocity_gradient();
     const bool parallel =
         static_cast<std::int64_t>(n) >= kMinParallelItems && omp_get_max_threads() > 1;
+    if (scratch.kernel == ForceKernel::compact) {
+        scratch.touch_pair.resize(n_pairs);
+        scratch.touch_row.resize(n_pairs);
+        scratch.touch_r.resize(n_pairs);
+        scratch.touch_r_sq.resize(n_pairs);
+        scratch.touch_force.resize(3 * n_pairs);
+        scratch.touch_torque.resize(3 * n_pairs);
+        scratch.touch_arm.resize(2 * n_pairs);
+        scratch.touch_energy.resize(n_pairs);
+        scratch.touch_ratio.resize(n_pairs);
+        scratch.touch_sliding.resize(n_pairs);
+        if (friction)
+            scratch.touch_spring.resize(3 * n_pairs);
+    }
 
     if (!parallel) {
         for (std::size_t i = 0; i < n; ++i) {
@@ -151,10 +396,10 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
             const std::size_t begin = b * kRowBlock;
             const std::size_t end = std::min(n, begin + kRowBlock);
             if (friction)
-                pair_forces_for_rows<true, true>(params, L, shifts, pairs, springs, dt, pt, pt,
+                pair_forces_for_rows<true, true>(scratch.kernel, params, L, shifts, pairs, springs, dt, pt, pt,
                                                  scratch, begin, end, scratch.block_sums[b]);
             else
-                pair_forces_for_rows<false, true>(params, L, shifts, pairs, springs, dt, pt, pt,
+                pair_forces_for_rows<false, true>(scratch.kernel, params, L, shifts, pairs, springs, dt, pt, pt,
                                                   scratch, begin, end, scratch.block_sums[b]);
         }
         if (drag != 0.0)
@@ -174,10 +419,10 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
                 const auto end = std::min(n, begin + kRowBlock);
                 auto& sums = scratch.block_sums[static_cast<std::size_t>(b)];
                 if (friction)
-                    pair_forces_for_rows<true, false>(params, L, shifts, pairs, springs, dt, pt, pt,
+                    pair_forces_for_rows<true, false>(scratch.kernel, params, L, shifts, pairs, springs, dt, pt, pt,
                                                       scratch, begin, end, sums);
                 else
-                    pair_forces_for_rows<false, false>(params, L, shifts, pairs, springs, dt, pt,
+                    pair_forces_for_rows<false, false>(scratch.kernel, params, L, shifts, pairs, springs, dt, pt,
                                                        pt, scratch, begin, end, sums);
             }
             // Gather in the scatter's order: first the pairs where i is j (by pair index), then

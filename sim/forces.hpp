@@ -25,8 +25,22 @@ struct ForceSums {
     int max_overlap_i = -1, max_overlap_j = -1;
 };
 
+// compact (default): a branch-free distance pass over the listed pairs keeps the touching
+// ones, then the contact forces over that list. reference: one pass with a branch per pair
+// (the kernel before issue 11, kept as the tests' reference). Both give the same bits.
+enum class ForceKernel { compact, reference };
+
 // Per-pair results and per-block sums, kept between calls to avoid reallocation.
 struct ForceScratch {
+    ForceKernel kernel = ForceKernel::compact;
+    // The compact kernel's list of touching pairs: pair index, its row i, r_ij, |r_ij|^2.
+    std::vector<std::int32_t> touch_pair, touch_row;
+    std::vector<Vec3> touch_r;
+    std::vector<double> touch_r_sq;
+    // Its per-contact results: force, n x F_t (3 each), arms (2), energy, overlap ratio.
+    std::vector<double> touch_force, touch_torque, touch_arm, touch_energy, touch_ratio;
+    std::vector<double> touch_spring; // the advanced spring, 3 per contact
+    std::vector<std::int32_t> touch_sliding;
     std::vector<Vec3> pair_force;
     std::vector<Vec3> pair_torque_i; // torque on i from this pair
     std::vector<Vec3> pair_torque_j; // torque on j from this pair

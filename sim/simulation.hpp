@@ -68,6 +68,8 @@ class Simulation {
     void set_driver(std::unique_ptr<CellDriver> driver);
     void set_contact_params(const ContactParams& contact);
     void set_drag(double drag);
+    // Which force kernel runs (both give the same bits; for tests and benchmarks).
+    void set_force_kernel(ForceKernel kernel) { scratch_.kernel = kernel; }
 
     // Rebuilds the pair list now, after a lattice reduction when requested (and always when
     // the cell needs one), then recomputes forces with the current velocities.

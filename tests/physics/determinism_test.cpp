@@ -14,17 +14,19 @@ using namespace flowarrest::sim;
 namespace {
 
 struct Snapshot {
-    std::vector<Vec3> s, u, omega, force;
+    std::vector<Vec3> s, u, omega, force, torque;
     std::vector<Vec3> springs;
     Mat3 h, virial;
 };
 
-Snapshot run_sheared(std::uint64_t seed, int threads) {
+Snapshot run_sheared(std::uint64_t seed, int threads, ForceKernel kernel = ForceKernel::compact,
+                     double mu_s = 0.5) {
     omp_set_num_threads(threads);
     SimulationParams params;
-    params.contact.mu_s = 0.5;
+    params.contact.mu_s = mu_s;
     // Above kMinParallelItems, so that every loop really runs on `threads` threads.
     auto sim = flowarrest::testing::make_dense(1500, 0.61, seed, params, 1500);
+    sim->set_force_kernel(kernel);
     sim->set_driver(
         std::make_unique<PrescribedDeformation>(PrescribedDeformation::simple_shear_xy(0.02)));
     sim->run(1000);
@@ -32,6 +34,7 @@ Snapshot run_sheared(std::uint64_t seed, int threads) {
                  sim->particles().u,
                  sim->particles().omega,
                  sim->particles().force,
+                 sim->particles().torque,
                  {},
                  sim->cell().h(),
                  sim->force_sums().virial};
@@ -50,6 +53,7 @@ void expect_identical(const Snapshot& a, const Snapshot& b) {
     EXPECT_TRUE(bit_identical(a.u, b.u));
     EXPECT_TRUE(bit_identical(a.omega, b.omega));
     EXPECT_TRUE(bit_identical(a.force, b.force));
+    EXPECT_TRUE(bit_identical(a.torque, b.torque));
     EXPECT_TRUE(bit_identical(a.springs, b.springs));
     EXPECT_EQ(std::memcmp(a.h.data(), b.h.data(), sizeof(Mat3)), 0);
     EXPECT_EQ(std::memcmp(a.virial.data(), b.virial.data(), sizeof(Mat3)), 0);
@@ -71,4 +75,20 @@ TEST(Determinism, ThreadCountDoesNotChangeASingleBit) {
     const Snapshot three = run_sheared(53, 3);
     expect_identical(one, two);
     expect_identical(one, three);
+}
+
+// The compacting kernel keeps the reference kernel's order of every sum, so over 1000 steps
+// of a sheared dense packing (forces, torques, springs, the virial behind the stress) the two
+// agree bit for bit, with friction and without, on one thread (scatter) and two (gather).
+// Bitwise is stronger than the 1e-12: one differing rounding would fail it.
+TEST(Determinism, CompactKernelGivesTheReferenceKernelsBits) {
+    for (const double mu_s : {0.5, 0.0}) {
+        for (const int threads : {1, 2}) {
+            SCOPED_TRACE("mu_s " + std::to_string(mu_s) + ", threads " + std::to_string(threads));
+            const Snapshot reference = run_sheared(54, threads, ForceKernel::reference, mu_s);
+            const Snapshot compact = run_sheared(54, threads, ForceKernel::compact, mu_s);
+            expect_identical(reference, compact);
+            EXPECT_GT(reference.virial.norm(), 0.0);
+        }
+    }
 }
