@@ -35,11 +35,14 @@ TEST(StressControl, DiluteFrictionalSystemCompressesToTheAppliedPressureAndArres
     // the size of the residual stress fluctuations (below 1% at this N, measured 0.1%).
     EXPECT_NEAR(last.p, c.p_a, 0.01 * c.p_a);
     EXPECT_LT(last.gamma_dot, c.arrest.gamma_dot_min);
-    // gamma_dot fell by orders of magnitude from its peak during the collapse.
+    // gamma_dot fell by orders of magnitude from its peak during the collapse. The peak is
+    // ~1e-5 and the arrest threshold 1e-9, so the fall is about 4 decades by construction;
+    // 3.5 decades leaves room for another rounding of the same run (the sanitizer build,
+    // -O2 without -march=native, followed another trajectory that fell 3.98 decades).
     double peak = 0.0;
     for (const auto& s : run.samples())
         peak = std::max(peak, s.gamma_dot);
-    EXPECT_GT(peak / last.gamma_dot, 1e4);
+    EXPECT_GT(peak / last.gamma_dot, std::pow(10.0, 3.5));
     // Frictional random packing: phi between random loose (0.55) and close (0.64) packing.
     EXPECT_GT(r.phi, 0.55);
     EXPECT_LT(r.phi, 0.62);
