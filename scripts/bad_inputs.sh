@@ -27,6 +27,7 @@ printf 'mu_s\tmu\n1\t0.1\n' > notbar.tsv
 printf 'mu\ttbar\n0.1\t5\n0.2\t-1\n0.3\t9\n0.32\t20\n' > negtbar.tsv
 printf 'x\ty\n1\t2\n' > foreign.tsv
 printf '3\n3\n3\n' > equal.tsv
+printf 'n = 100\nn%%original_token%% = 5\n' > placeholder.ini
 printf '1\n2\n3\n' > three.tsv
 status=0
 printf '| program | case | exit | stderr lines | output left | message |\n|---|---|---|---|---|---|\n'
@@ -58,6 +59,8 @@ try $S "negative pressure" --p -1 --out out.h5
 try $S "polydispersity 1.5" --width 1.5 --out out.h5
 try $S "non-numeric N" --n many --out out.h5
 try $S "unknown control" --control sideways --out out.h5
+try $S "a %name% sequence in an argument" --n '5%value%' --out out.h5
+try $S "a %name% sequence in a scene line" --scene placeholder.ini --out out.h5
 try $S "unknown reference" --reference sideways --out out.h5
 try $S "negative volume damping" --volume-damping -1 --out out.h5
 try $S "NaN volume damping" --volume-damping nan --out out.h5
@@ -86,6 +89,7 @@ try $S "output in a missing folder" --n 100 --t-max 20 --out missing/dir/out.h5
 P=postprocess
 try $P "no subcommand"
 try $P "unknown subcommand" frobnicate
+try $P "a %name% sequence in an argument" ensemble --resamples '1%value%' --out out.tsv three.tsv
 try $P "lognormal: not a number" lognormal --out out.tsv notnum.tsv
 try $P "lognormal: NaN" lognormal --out out.tsv nan.tsv
 try $P "lognormal: negative time" lognormal --out out.tsv negative.tsv
@@ -106,6 +110,7 @@ try $P "powerlaw: fraction 2" powerlaw --min-arrested-fraction 2 --out out.tsv n
 try $P "output in a missing folder" lognormal --out missing/dir/out.tsv three.tsv
 T=tabulate
 try $T "unknown format" --format pdf --out out.tsv notbar.tsv
+try $T "a %name% sequence in an argument" --format '%canonical_option%' --out out.tsv notbar.tsv
 try $T "foreign table" --out out.tsv foreign.tsv
 try $T "missing file" --out out.tsv missing.tsv
 exit $status

@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -159,11 +160,14 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
             touch_row[k] = static_cast<std::int32_t>(i);
             touch_r[k] = r_ij;
             touch_r_sq[k] = r_sq;
-            k += touching ? 1 : 0;
-            if constexpr (kFriction) { // contact lost: erase history (a select, not a branch)
-                Vec3& xi = springs[p].xi;
-                xi = Vec3(touching ? xi.x() : 0.0, touching ? xi.y() : 0.0,
-                          touching ? xi.z() : 0.0);
+            k += static_cast<std::size_t>(touching);
+            if constexpr (kFriction) {
+                // Contact lost: erase history. A bit mask, not a select: GCC turns a select
+                // back into the branch this pass exists to avoid. Keeps +0.0 exactly.
+                const std::uint64_t keep = 0 - static_cast<std::uint64_t>(touching);
+                double* const xi = springs[p].xi.data();
+                for (int c = 0; c < 3; ++c)
+                    xi[c] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(xi[c]) & keep);
             }
         }
     }
