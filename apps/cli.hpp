@@ -2,7 +2,11 @@
 // Shared by every flowarrest executable: --help/--version, the one-line error format, exit
 // codes, exact number formatting and atomic output.
 //   exit 0: success; 2: usage or configuration error; 1: runtime, numerical or I/O failure.
+#include "common/errors.hpp"
+
+#include <initializer_list>
 #include <string>
+#include <utility>
 #include <string_view>
 
 namespace flowarrest::cli {
@@ -33,6 +37,20 @@ void write_output(const std::string& path, const std::string& text);
 // cannot format an error about a token that contains one (it loops), so input with one is
 // refused before it is parsed.
 std::string_view placeholder_in(std::string_view text);
+
+// The choice named by `value` for option `--option`; anything else is a ConfigError naming the
+// option and every allowed name. One home for every "string option to enum" of the apps.
+template <class E>
+E parse_choice(const std::string& option, const std::string& value,
+               std::initializer_list<std::pair<const char*, E>> choices) {
+    std::string names;
+    for (const auto& [name, e] : choices) {
+        if (value == name)
+            return e;
+        names += (names.empty() ? "" : ", ") + std::string(name);
+    }
+    throw ConfigError("--" + option + " must be one of " + names + " (got " + value + ")");
+}
 
 // Runs body, mapping exceptions to the error line and exit code.
 int run_main(const std::string& program, int (*body)(int, char**), int argc, char** argv);

@@ -174,12 +174,10 @@ int body(int argc, char** argv) {
         columns.use_intervals = !vm.count("unweighted");
         analysis::DivergenceOptions options;
         const std::string residuals = vm["residuals"].as<std::string>();
-        if (residuals == "relative")
-            options.residuals = analysis::DivergenceResiduals::relative;
-        else if (residuals == "linear")
-            options.residuals = analysis::DivergenceResiduals::linear;
-        else
-            throw ConfigError("--residuals must be relative or linear (got " + residuals + ")");
+        options.residuals = cli::parse_choice<analysis::DivergenceResiduals>(
+            "residuals", residuals,
+            {{"relative", analysis::DivergenceResiduals::relative},
+             {"linear", analysis::DivergenceResiduals::linear}});
         if (vm.count("fix-t0")) {
             options.fix_t0 = true;
             options.t0_value = vm["fix-t0"].as<double>();
@@ -214,13 +212,10 @@ int body(int argc, char** argv) {
         } else if (command == "survival") {
             analysis::SurvivalOptions options;
             options.confidence = confidence;
-            const std::string band = vm["band"].as<std::string>();
-            if (band == "loglog")
-                options.transform = analysis::BandTransform::log_log;
-            else if (band == "linear")
-                options.transform = analysis::BandTransform::linear;
-            else
-                throw ConfigError("--band must be loglog or linear (got " + band + ")");
+            options.transform = cli::parse_choice<analysis::BandTransform>(
+                "band", vm["band"].as<std::string>(),
+                {{"loglog", analysis::BandTransform::log_log},
+                 {"linear", analysis::BandTransform::linear}});
             table = postprocess::survival_command(s, options);
         } else {
             table = postprocess::bootstrap_command(s, boot);

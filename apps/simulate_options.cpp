@@ -100,19 +100,11 @@ po::options_description model_options(sim::RunConfig& c, std::uint64_t& seed) {
     return d;
 }
 
-// The value of a string option that names one of `choices`; anything else is bad input
-// naming the option and the allowed names.
+// The value of a string option that names one of `choices` (cli::parse_choice).
 template <class E>
 E parse_choice(const po::variables_map& vm, const std::string& option,
                std::initializer_list<std::pair<const char*, E>> choices) {
-    const std::string value = vm[option].as<std::string>();
-    std::string names;
-    for (const auto& [name, e] : choices) {
-        if (value == name)
-            return e;
-        names += (names.empty() ? "" : ", ") + std::string(name);
-    }
-    throw ConfigError("--" + option + " must be one of " + names + " (got " + value + ")");
+    return cli::parse_choice<E>(option, vm[option].as<std::string>(), choices);
 }
 // A choice named as the library names it (the name run files store).
 template <class E> std::pair<const char*, E> named(E e) { return {sim::to_string(e), e}; }

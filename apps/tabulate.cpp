@@ -57,9 +57,10 @@ int body(int argc, char** argv) {
         std::cout << "tabulate (flowarrest) " << kVersion << "\n";
         return cli::kExitOk;
     }
-    const std::string format = vm["format"].as<std::string>();
-    if (format != "tsv" && format != "markdown" && format != "latex")
-        throw ConfigError("--format must be tsv, markdown or latex (got " + format + ")");
+    enum class Format { tsv, markdown, latex };
+    const Format format = cli::parse_choice<Format>(
+        "format", vm["format"].as<std::string>(),
+        {{"tsv", Format::tsv}, {"markdown", Format::markdown}, {"latex", Format::latex}});
     const auto files = vm.count("files") ? vm["files"].as<std::vector<std::string>>()
                                          : std::vector<std::string>{"-"};
 
@@ -138,10 +139,10 @@ int body(int argc, char** argv) {
         row.push_back(r.n_arrested);
         out.rows.push_back(std::move(row));
     }
-    const std::string text = format == "tsv"
+    const std::string text = format == Format::tsv
                                  ? cli::render_tsv(out, std::string("tabulate ") + kVersion)
-                             : format == "markdown" ? cli::render_markdown(out)
-                                                    : cli::render_latex(out);
+                             : format == Format::markdown ? cli::render_markdown(out)
+                                                          : cli::render_latex(out);
     cli::write_output(vm["out"].as<std::string>(), text);
     return cli::kExitOk;
 }
