@@ -134,13 +134,13 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
     const bool affine = !L.isZero(0.0);
     ForceSums sums = block_sums;
     const auto p_begin = static_cast<std::size_t>(pairs.row_start[row_begin]);
-    const auto p_end = static_cast<std::size_t>(pairs.row_start[row_end]);
     // The compact list of this block lives in [p_begin, p_begin + count) of the scratch
     // arrays, so blocks on different threads never share an entry.
     std::int32_t* const touch_pair = scratch.touch_pair.data();
     std::int32_t* const touch_row = scratch.touch_row.data();
     Vec3* const touch_r = scratch.touch_r.data();
     double* const touch_r_sq = scratch.touch_r_sq.data();
+    std::uint8_t* const touch_flag = scratch.touch_flag.data();
     const std::int32_t* const pair_j = pairs.j.data();
     const std::uint8_t* const pair_image = pairs.image.data();
     const Vec3* const x = pt.x.data();
@@ -161,6 +161,8 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
             touch_r[k] = r_ij;
             touch_r_sq[k] = r_sq;
             k += static_cast<std::size_t>(touching);
+            if constexpr (!kScatter) // the gather masks the untouched pairs' stale entries
+                touch_flag[p] = static_cast<std::uint8_t>(touching);
             if constexpr (kFriction) {
                 // Contact lost: erase history. A bit mask, not a select: GCC turns a select
                 // back into the branch this pass exists to avoid. Keeps +0.0 exactly.
@@ -172,18 +174,6 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
         }
     }
     const std::size_t k_end = k;
-    if constexpr (!kScatter) { // the gather reads every pair: untouched ones carry zero
-        std::fill(scratch.pair_force.begin() + static_cast<std::ptrdiff_t>(p_begin),
-                  scratch.pair_force.begin() + static_cast<std::ptrdiff_t>(p_end), Vec3::Zero());
-        if constexpr (kFriction) {
-            std::fill(scratch.pair_torque_i.begin() + static_cast<std::ptrdiff_t>(p_begin),
-                      scratch.pair_torque_i.begin() + static_cast<std::ptrdiff_t>(p_end),
-                      Vec3::Zero());
-            std::fill(scratch.pair_torque_j.begin() + static_cast<std::ptrdiff_t>(p_begin),
-                      scratch.pair_torque_j.begin() + static_cast<std::ptrdiff_t>(p_end),
-                      Vec3::Zero());
-        }
-    }
     // Pass 2a: the contact forces over the compact list, vectorised (omp simd): plain doubles
     // gathered from the particle arrays, each operation in the order of contact_force(), so
     // that every lane rounds as the reference kernel does. Results go to per-contact arrays.
@@ -387,6 +377,7 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
         scratch.touch_energy.resize(n_pairs);
         scratch.touch_ratio.resize(n_pairs);
         scratch.touch_sliding.resize(n_pairs);
+        scratch.touch_flag.resize(n_pairs);
         if (friction)
             scratch.touch_spring.resize(3 * n_pairs);
     }
@@ -410,10 +401,10 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
             for (std::size_t i = 0; i < n; ++i)
                 pt.force[i] -= drag * pt.u[i];
     } else {
-        scratch.pair_force.resize(n_pairs);
+        scratch.pair_force.resize(n_pairs, Vec3::Zero()); // stale entries are masked, never garbage
         if (friction) {
-            scratch.pair_torque_i.resize(n_pairs);
-            scratch.pair_torque_j.resize(n_pairs);
+            scratch.pair_torque_i.resize(n_pairs, Vec3::Zero());
+            scratch.pair_torque_j.resize(n_pairs, Vec3::Zero());
         }
 #pragma omp parallel
         {
@@ -430,7 +421,21 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
                                                        pt, scratch, begin, end, sums);
             }
             // Gather in the scatter's order: first the pairs where i is j (by pair index), then
-            // i's own row. Each particle gets the same sum, bit for bit, as on one thread.
+            // i's own row. Each particle gets the same sum, bit for bit, as on one thread. The
+            // compact kernel leaves untouched pairs' entries stale and flags them instead of
+            // zeroing every listed pair each step: their bits are masked to +0.0 here, which
+            // adds exactly what the reference kernel's stored zeros add.
+            const bool flagged = scratch.kernel == ForceKernel::compact;
+            const std::uint8_t* const touch_flag = scratch.touch_flag.data();
+            auto entry = [&](const std::vector<Vec3>& values, std::size_t p) {
+                if (!flagged)
+                    return values[p];
+                const std::uint64_t keep = 0 - static_cast<std::uint64_t>(touch_flag[p]);
+                const Vec3& v = values[p];
+                return Vec3(std::bit_cast<double>(std::bit_cast<std::uint64_t>(v.x()) & keep),
+                            std::bit_cast<double>(std::bit_cast<std::uint64_t>(v.y()) & keep),
+                            std::bit_cast<double>(std::bit_cast<std::uint64_t>(v.z()) & keep));
+            };
 #pragma omp for schedule(static)
             for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
                 const auto i = static_cast<std::size_t>(ii);
@@ -439,14 +444,14 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
                 for (auto q = pairs.col_start[i]; q < pairs.col_start[i + 1]; ++q) {
                     const auto p =
                         static_cast<std::size_t>(pairs.col_pair[static_cast<std::size_t>(q)]);
-                    f -= scratch.pair_force[p];
+                    f -= entry(scratch.pair_force, p);
                     if (friction)
-                        t += scratch.pair_torque_j[p];
+                        t += entry(scratch.pair_torque_j, p);
                 }
                 for (auto p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) {
-                    f += scratch.pair_force[static_cast<std::size_t>(p)];
+                    f += entry(scratch.pair_force, static_cast<std::size_t>(p));
                     if (friction)
-                        t += scratch.pair_torque_i[static_cast<std::size_t>(p)];
+                        t += entry(scratch.pair_torque_i, static_cast<std::size_t>(p));
                 }
                 if (drag != 0.0)
                     f -= drag * pt.u[i];
