@@ -37,7 +37,8 @@ target_compile_options(flowarrest_warnings INTERFACE
     $<$<BOOL:${FLOWARREST_WERROR}>:-Werror>)
 
 # Release flags: no -ffast-math, and no contraction of a*b+c into FMA, so that results stay
-# IEEE, bit-identical for any thread count, and the same with and without -march=native.
+# IEEE and bit-identical for any thread count. (Not necessarily the same with and without
+# -march=native: Eigen's vectorised products use FMA instructions where the target has them.)
 # -fno-math-errno: sqrt need not set errno (nothing reads it), which lets the contact kernel's
 # loop vectorise; it changes no result.
 add_library(flowarrest_optimise INTERFACE)

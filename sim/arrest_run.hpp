@@ -121,6 +121,8 @@ class ArrestRun {
     const std::vector<RunSample>& samples() const { return samples_; }
     const RunConfig& config() const { return config_; }
     const Simulation& simulation() const { return *sim_; }
+    // Which contact kernel runs (the same bits either way; for tests and benchmarks).
+    void set_force_kernel(ForceKernel kernel) { sim_->set_force_kernel(kernel); }
     const ParrinelloRahman& cell_driver() const { return *driver_; }
     const ArrestDetector& detector() const { return detector_; }
 

@@ -14,6 +14,16 @@ namespace flowarrest::sim {
 
 namespace {
 
+// L r in a fixed order of operations. Not Eigen's product: on targets with FMA its vectorised
+// path fuses the multiply-adds of some rows (measured: rows 0 and 1 of a 3x3 times a
+// 3-vector round as fma(L_i2, r_2, fma(L_i1, r_1, L_i0 r_0)), row 2 as a plain sum), so its
+// bits depend on the build; both kernels use this one, the compact kernel lane by lane.
+inline Vec3 affine_velocity(const Mat3& L, const Vec3& r) {
+    return Vec3((L(0, 0) * r.x() + L(0, 1) * r.y()) + L(0, 2) * r.z(),
+                (L(1, 0) * r.x() + L(1, 1) * r.y()) + L(1, 2) * r.z(),
+                (L(2, 0) * r.x() + L(2, 1) * r.y()) + L(2, 2) * r.z());
+}
+
 // Rows per reduction block: fixed, so that sums do not depend on the thread count.
 constexpr std::size_t kRowBlock = 64;
 
@@ -68,7 +78,7 @@ void pair_forces_for_rows_reference(const ContactParams& params_in, const Mat3& 
             g.delta = radius_sum - g.r;
             g.v_ij = u_i - pt.u[j];
             if (affine)
-                g.v_ij += L * r_ij;
+                g.v_ij += affine_velocity(L, r_ij);
             g.m_eff = m_i * pt.mass[j] / (m_i + pt.mass[j]);
             Vec3 force;
             double energy = 0.5 * params.k_n * g.delta * g.delta;

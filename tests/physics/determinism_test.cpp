@@ -1,6 +1,7 @@
 // A seed gives a bit-identical run, for any number of OpenMP threads.
 #include "support/scenes.hpp"
 
+#include "sim/arrest_run.hpp"
 #include "sim/cell_driver.hpp"
 #include "sim/simulation.hpp"
 
@@ -91,4 +92,38 @@ TEST(Determinism, CompactKernelGivesTheReferenceKernelsBits) {
             EXPECT_GT(reference.virial.norm(), 0.0);
         }
     }
+}
+
+// The default (mixed) cell from the dilute start: L has volume and shear entries in one row,
+// where the affine term's order of operations matters (Eigen's product fused it on FMA
+// targets and the compact kernel did not: this test caught it, the sheared one above could
+// not, with one entry of L). Every particle state and spring, bit for bit, after 10000 steps.
+TEST(Determinism, CompactKernelGivesTheReferenceKernelsBitsInTheDefaultCell) {
+    struct End {
+        Particles particles;
+        long steps, contacts;
+    };
+    auto run_with = [](ForceKernel kernel) {
+        RunConfig c;
+        c.n = 300;
+        c.sim.contact.mu_s = 1.0;
+        c.tau_a = 2e-5;
+        c.t_max = 200.0;
+        c.seed = 3;
+        ArrestRun run(c);
+        run.set_force_kernel(kernel);
+        run.advance();
+        return End{run.simulation().particles(), run.simulation().step_count(),
+                   run.simulation().force_sums().contacts};
+    };
+    omp_set_num_threads(1);
+    const End reference = run_with(ForceKernel::reference);
+    const End compact = run_with(ForceKernel::compact);
+    omp_set_num_threads(omp_get_num_procs());
+    ASSERT_EQ(reference.steps, 10000);
+    EXPECT_TRUE(bit_identical(reference.particles.u, compact.particles.u));
+    EXPECT_TRUE(bit_identical(reference.particles.omega, compact.particles.omega));
+    EXPECT_TRUE(bit_identical(reference.particles.torque, compact.particles.torque));
+    EXPECT_TRUE(bit_identical(reference.particles.s, compact.particles.s));
+    EXPECT_GT(reference.contacts, 0);
 }
