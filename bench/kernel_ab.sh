@@ -11,7 +11,7 @@ repeats=${1:-3}
 shift || true
 cells=("$@")
 [ ${#cells[@]} -gt 0 ] || cells=(10000:0.5:1 10000:0.001:1 1000:0.5:1 1000:0.001:1 10000:0.5:2)
-median() { sort -g | awk '{v[NR]=$1} END {print (NR % 2) ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2}'; }
+source "$root/bench/lib.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 printf 'N\tmu_s\tthreads\treference_Mps\tcompact_Mps\tratio\treference_force_s\tcompact_force_s\tforce_ratio\n'

@@ -14,7 +14,7 @@ repeats=${1:-3}
 shift || true
 cells=("$@")
 [ ${#cells[@]} -gt 0 ] || cells=(10000:0.5:1 10000:0.001:1 1000:0.5:1 10000:0.5:2)
-median() { sort -g | awk '{v[NR]=$1} END {print (NR % 2) ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2}'; }
+source "$root/bench/lib.sh"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"

@@ -11,7 +11,7 @@ bench="${FLOWARREST_BUILD_DIR:-$root/build}/bin/bench_core"
 repeats="${1:-3}"
 tmp="$(mktemp)"
 trap 'rm -f "$tmp"' EXIT
-median() { printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END {print (NR%2) ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2}'; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 pt=() pi=() si=()
 for r in $(seq "$repeats"); do
     "$bench" --driver prescribed 2> "$tmp" | tail -1 | cut -f5 > "$tmp.total"
@@ -21,7 +21,8 @@ for r in $(seq "$repeats"); do
     si+=("$(sed -n 's/.*integration \([0-9.]*\).*/\1/p' "$tmp")")
 done
 rm -f "$tmp.total"
-mt=$(median "${pt[@]}") mi=$(median "${pi[@]}") ms=$(median "${si[@]}")
+mt=$(printf '%s\n' "${pt[@]}" | median) mi=$(printf '%s\n' "${pi[@]}" | median)
+ms=$(printf '%s\n' "${si[@]}" | median)
 printf 'quantity\tmedian_seconds_per_5000_steps\n'
 printf 'prescribed_step_total\t%s\nprescribed_integration\t%s\nstress_integration\t%s\n' "$mt" "$mi" "$ms"
 awk -v t="$mt" -v a="$mi" -v b="$ms" 'BEGIN {printf "stress_control_overhead\t%.3f\n", (b - a) / t}'
