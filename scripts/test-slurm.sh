@@ -133,7 +133,11 @@ for attempt in $(seq 8); do
     done
     [ -n "$candidate" ] || break
     sleep 0.5
-    scancel --signal=TERM "$candidate" || continue
+    # scancel can report "Job can not be altered now, try again later" (and retry for a minute)
+    # although the signal reached the step: the task's trap requeues it while scancel still
+    # works on the array record. Its exit status therefore decides nothing; the task's log does.
+    timeout 10 scancel --signal=TERM "$candidate" 2> "$work/scancel.err" ||
+        log "attempt $attempt: scancel on $candidate: $(head -1 "$work/scancel.err" | grep . || echo "no answer within 10 s")"
     log "attempt $attempt: sent SIGTERM to task $candidate"
     # wait until the task has left the RUNNING state (finished, or requeued)
     for _ in $(seq 300); do
