@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
             CellDynamicsParams cp;
             const Mat3 sigma = sim.stress();
             cp.applied_stress = 0.5 * (sigma + sigma.transpose());
-            RunConfig sizes; // W = N m l^2 exactly as simulate sets it (METHOD.md 4.4)
+            RunConfig sizes; // W = N m l^2 exactly as simulate sets it (docs/method.md section 4.4)
             sizes.n = o.n;
             cp.mass_w = ArrestRun::cell_mass(sizes);
             sim.set_driver(std::make_unique<ParrinelloRahman>(cp, sim.cell().h()));

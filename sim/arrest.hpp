@@ -1,7 +1,7 @@
 #pragma once
 // arrest: detection of the arrest time t_c (the PRL: the first time the strain rate drops
 // below 1e-9 sqrt(k_n/m)), after the system has become mobile (at t = 0, L = 0 and
-// gamma_dot = 0 trivially), METHOD.md section 7.
+// gamma_dot = 0 trivially), docs/method.md section 7.
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,7 +10,7 @@ namespace flowarrest::sim {
 
 // Which strain rate the arrest test reads (docs/simulate.md, "Arrest under mixed control").
 enum class ArrestRate {
-    deviatoric, // sqrt(2 D':D'), METHOD.md 4.1 (blind to a volume that still compacts)
+    deviatoric, // sqrt(2 D':D'), docs/method.md section 4.1 (blind to a volume that still compacts)
     full,       // sqrt(2 D:D), the volume rate included
 };
 // When the rate counts as arrested.

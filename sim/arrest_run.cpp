@@ -64,7 +64,7 @@ std::vector<std::string> RunConfig::validate() const {
 const char* to_string(Sampling s) { return s == Sampling::linear ? "linear" : "logarithmic"; }
 
 namespace {
-// METHOD.md 4.4: masses in units of N m l^2 with l the edge of the jammed cell (phi ~ 0.6) of
+// docs/method.md section 4.4: masses in units of N m l^2 with l the edge of the jammed cell (phi ~ 0.6) of
 // mass_reference_n particles (of N itself when that is 0: a factor 1 then responds on the
 // acoustic crossing time of the sample, which grows as N^(1/3)).
 double mass_in_cell_units(const RunConfig& c, double factor) {

@@ -1,6 +1,6 @@
 #pragma once
 // cell_dynamics: the stress-controlled cell. In the default PK2 mode it is the
-// Parrinello-Rahman cell of METHOD.md section 4.3, Form B (the strain-rate form of LAMMPS fix
+// Parrinello-Rahman cell of docs/method.md section 4.3, Form B (the strain-rate form of LAMMPS fix
 // nph tri without MTK or chain terms):
 //
 //   W dL_ab/dt = V (sigma_ab - p_a delta_ab) - (h Sigma h^T)_ab,   a <= b; L_ab = 0 for a > b
@@ -19,7 +19,7 @@
 
 namespace flowarrest::sim {
 
-// Which cell the PK2 term refers to (METHOD.md section 5).
+// Which cell the PK2 term refers to (docs/method.md section 5).
 enum class ReferencePolicy {
     flip_consistent, // P1: h0 <- h0 M at every lattice reduction (F, Sigma invariant)
     fixed,           // P2: h0 = the initial cell for the whole run (LAMMPS fix nh default)
@@ -87,7 +87,7 @@ class ParrinelloRahman final : public CellDriver {
     // The force on the cell, V (sigma - p_a I) - h Sigma h^T, upper triangle (lower zeroed).
     Mat3 driving_force(const Cell& cell, const Mat3& stress) const;
     // Strain energy (1/2) tr(Sigma h^T h) + p_a V: with the kinetic energies and U, the
-    // conserved quantity of an elastic system (METHOD.md 4.3).
+    // conserved quantity of an elastic system (docs/method.md section 4.3).
     double cell_potential_energy(const Cell& cell) const;
     double cell_kinetic_energy(const Cell& cell) const;
     // The mass the isotropic mode uses (volume_mass_w, or mass_w when that is <= 0).

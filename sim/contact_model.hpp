@@ -3,7 +3,7 @@
 // equations as LAMMPS pair gran/hooke/history). Knows nothing of particles, neighbor lists,
 // the cell or files: geometry, parameters and the tangential spring come in as arguments.
 //
-// Conventions (METHOD.md section 3): n points from j to i, delta = R_i + R_j - |r_ij| > 0,
+// Conventions (docs/method.md section 3): n points from j to i, delta = R_i + R_j - |r_ij| > 0,
 // v_ij is the full relative velocity of the centres (i minus j), forces are those on i.
 #include "sim/types.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 // integrator: velocity Verlet for translation and rotation of the particles and for the cell
-// shape, split in half steps around the force evaluation (METHOD.md section 4.5).
+// shape, split in half steps around the force evaluation (docs/method.md section 4.5).
 //
 // Equations of motion (SLLOD-type coupling, LAMMPS fix nh):
 //   dr/dt = u + L r,   m du/dt = F - m L u,   I domega/dt = T,   dh/dt = L h.

@@ -1,6 +1,6 @@
 #pragma once
 // observables: pure functions of the state (stress tensor, packing fraction, coordination,
-// energies, strain rate). They never write. Stresses are compressive-positive (METHOD.md 4.2).
+// energies, strain rate). They never write. Stresses are compressive-positive (docs/method.md section 4.2).
 #include "sim/cell.hpp"
 #include "sim/particles.hpp"
 

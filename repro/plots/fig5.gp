@@ -1,5 +1,5 @@
 # Fig. 5: mu_c and phi_c against mu_s (measured, with the PRL's stated values and published
-# references; [approx.] = quoted from memory in METHOD.md section 9), and alpha against mu_s.
+# references; [approx.] = quoted from memory in docs/method.md section 9), and alpha against mu_s.
 # Variables: table (tabulate's TSV), out.
 set datafile commentschars "#"
 set datafile missing "NA"

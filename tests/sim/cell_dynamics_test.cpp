@@ -69,7 +69,7 @@ double max_h_error(const Packing& pk, const Mat3& S, double W, double dt, double
 } // namespace
 
 TEST(ParrinelloRahman, ConservedQuantityOfAnElasticSystemHasSecondOrderError) {
-    // METHOD.md 4.3: with elastic normal springs only, H = K + U + W/2 sum L_ab^2 + p_a V
+    // docs/method.md section 4.3: with elastic normal springs only, H = K + U + W/2 sum L_ab^2 + p_a V
     // + tr(Sigma h^T h)/2 is conserved by the continuous dynamics, for any S. A compressed
     // crystal keeps every contact (no contact opens or closes, which would add the
     // irregular errors of a gas), so the order of the integrator shows cleanly.
@@ -100,7 +100,7 @@ TEST(ParrinelloRahman, ConservedQuantityOfAnElasticSystemHasSecondOrderError) {
 }
 
 TEST(ParrinelloRahman, AtRestTheCauchyStressIsThePushedForwardPk2Stress) {
-    // METHOD.md 8.3: a jammed packing under fixed S relaxes (contact and cell damping) to
+    // docs/method.md section 8.3: a jammed packing under fixed S relaxes (contact and cell damping) to
     // sigma - p_a I = J^-1 F (S - p_a I) F^T, F = h h0^-1.
     const Packing pk = elastic_packing(250, 0.68, 62);
     Mat3 S = pk.pressure * Mat3::Identity();
@@ -122,7 +122,7 @@ TEST(ParrinelloRahman, AtRestTheCauchyStressIsThePushedForwardPk2Stress) {
     const Mat3 measured = sim.stress();
     std::printf("balance: |sigma - expected| / p_a = %.3e, KE = %.3e\n",
                 (measured - expected).norm() / p_a, translational_kinetic_energy(sim.particles()));
-    // METHOD.md 8.3's criterion: 1e-6 relative, once the kinetic energy has decayed.
+    // docs/method.md section 8.3's criterion: 1e-6 relative, once the kinetic energy has decayed.
     // (The pressure itself is not p_a: J^-1 F S' F^T has a trace once F != I.)
     EXPECT_LT((measured - expected).norm(), 1e-6 * p_a);
     EXPECT_GT((F - Mat3::Identity()).norm(), 1e-3); // the cell did deform to get there

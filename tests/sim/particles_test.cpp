@@ -27,7 +27,7 @@ TEST(Particles, DiametersAreUniformInTheGivenRangeAndMeanMassIsOne) {
 }
 
 TEST(Particles, MeanCubedDiameterMatchesMethodValue) {
-    EXPECT_NEAR(mean_cubed_diameter(0.1), 1.01, 1e-14); // METHOD.md section 2
+    EXPECT_NEAR(mean_cubed_diameter(0.1), 1.01, 1e-14); // docs/method.md section 2
     EXPECT_EQ(mean_cubed_diameter(0.0), 1.0);
 }
 
