@@ -44,23 +44,10 @@ analysis::Table load_table(const std::string& path) {
     const sim::RunRecord r = sim::read_run_record(path);
     analysis::Table t;
     t.source = path;
-    t.columns = {"mu_s",  "tau_a", "p_a", "N", "seed",  "arrested", "t_c",
-                 "t_max", "mu",    "phi", "Z", "steps", "wall_s"};
-    const double row[] = {r.mu_s,
-                          r.tau_a,
-                          r.p_a,
-                          static_cast<double>(r.n),
-                          static_cast<double>(r.seed),
-                          r.arrested ? 1.0 : 0.0,
-                          r.t_c,
-                          r.t_max,
-                          r.mu,
-                          r.phi,
-                          r.Z,
-                          static_cast<double>(r.steps),
-                          r.wall_seconds};
-    for (double v : row)
-        t.values.push_back({v});
+    sim::visit_record_fields(r, [&](sim::RecordFieldName name, const auto& v) {
+        t.columns.push_back(name.column);
+        t.values.push_back({static_cast<double>(v)});
+    });
     t.lines = {1};
     t.first_bad_row.assign(t.columns.size(), -1);
     t.first_bad_text.assign(t.columns.size(), "");

@@ -6,6 +6,7 @@
 #include "apps/cli.hpp"
 #include "apps/simulate_options.hpp"
 #include "sim/arrest_run.hpp"
+#include "sim/run_record.hpp"
 #include "sim/trajectory_io.hpp"
 #include "sim/version.hpp"
 #include "sim/xyz_dump.hpp"
@@ -22,6 +23,8 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <string>
+#include <type_traits>
 #include <unistd.h>
 #include <utility>
 
@@ -35,8 +38,20 @@ constexpr int kExitInterrupted = 3;
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void on_signal(int) { g_signal = 1; }
 
-constexpr const char* kRecordColumns =
-    "mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s";
+// The record as one TSV line: reals as format_number writes them, the rest as integers.
+std::string record_line(const sim::RunRecord& record) {
+    std::string line;
+    sim::visit_record_fields(record, [&](sim::RecordFieldName, const auto& v) {
+        if (!line.empty())
+            line += '\t';
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, double>)
+            line += cli::format_number(v);
+        else
+            line += std::to_string(v);
+    });
+    return line;
+}
 
 std::string parameters_line(const sim::RunConfig& c) {
     std::string out = std::string("simulate ") + kVersion;
@@ -83,7 +98,7 @@ int body(int argc, char** argv) {
     if (options.has("help")) {
         std::cout << "usage: simulate [--scene FILE] [options]\n"
                      "One run of the paper's protocol; prints one TSV record:\n  "
-                  << kRecordColumns
+                  << sim::record_columns_line()
                   << "\nt_c is the arrest time, or the end time of a censored run (arrested = 0).\n"
                      "Exit codes: 0 finished (arrested, censored at t_max, or censored early by a "
                      "runaway\n"
@@ -91,6 +106,10 @@ int body(int argc, char** argv) {
                      "I/O failure, 3 stopped by SIGINT/SIGTERM after writing a checkpoint.\n\n"
                   << options.general() << "\n"
                   << options.model();
+        return cli::kExitOk;
+    }
+    if (options.has("record-columns")) {
+        std::cout << sim::record_columns_line() << "\n";
         return cli::kExitOk;
     }
     if (options.has("version")) {
@@ -102,7 +121,6 @@ int body(int argc, char** argv) {
     options.finish();
     const po::variables_map& vm = options.values();
     sim::RunConfig& config = options.config();
-    const auto& ct = config.sim.contact;
     const int threads = vm["threads"].as<int>();
     if (threads < 1)
         throw ConfigError("--threads must be >= 1 (got " + std::to_string(threads) + ")");
@@ -212,14 +230,8 @@ int body(int argc, char** argv) {
         cli::write_output(vm["timeseries"].as<std::string>(), timeseries_text(run));
     std::ostringstream out;
     if (vm.count("header"))
-        out << "# simulate " << kVersion << "\n" << kRecordColumns << "\n";
-    const double t_c = r.arrested ? r.t_c : r.t_end;
-    out << cli::format_number(ct.mu_s) << '\t' << cli::format_number(config.tau_a) << '\t'
-        << cli::format_number(config.p_a) << '\t' << config.n << '\t' << config.seed << '\t'
-        << (r.arrested ? 1 : 0) << '\t' << cli::format_number(t_c) << '\t'
-        << cli::format_number(r.t_max) << '\t' << cli::format_number(r.mu) << '\t'
-        << cli::format_number(r.phi) << '\t' << cli::format_number(r.Z) << '\t' << r.steps << '\t'
-        << cli::format_number(r.wall_seconds) << '\n';
+        out << "# simulate " << kVersion << "\n" << sim::record_columns_line() << "\n";
+    out << record_line(sim::make_run_record(run)) << '\n';
     cli::write_output("-", out.str());
     return cli::kExitOk;
 }

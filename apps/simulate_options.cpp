@@ -92,6 +92,7 @@ po::options_description model_options(sim::RunConfig& c, std::uint64_t& seed) {
         "dump", po::value<std::string>(),
         "trajectory in extended XYZ (OVITO), a frame per time-series sample")(
         "header", "print the TSV header line before the record")(
+        "record-columns", "print the record's column names (one TSV line) and exit")(
         "progress", "progress with ETA on stderr (default: when stderr is a terminal)")(
         "checkpoint-every", po::value<long>()->default_value(100000),
         "steps between checkpoints written into --out (atomically)")(

@@ -14,7 +14,6 @@ OUT := $(ROOT)/repro/out/$(SCALE)
 # override it).
 seeds_of = $(or $(SEEDS_$(1)_$(2)),$(SEEDS_$(1)),$(SEEDS))
 RUNS := $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(foreach s,$(call seeds_of,$(f),$(t)),$(OUT)/runs/$(f)/$(t)/$(s).tsv)))
-RECORD_HEADER := mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s
 
 .PHONY: all runs extend clean FORCE print-runs slurm slurm-status
 all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
@@ -56,7 +55,7 @@ $(OUT)/run_list: FORCE
 	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
 
 $(OUT)/runs.tsv: $(RUNS) $(OUT)/run_list
-	printf '$(RECORD_HEADER)\n' > $@.tmp
+	$(BIN)/simulate --record-columns > $@.tmp
 	cat $(RUNS) >> $@.tmp
 	mv $@.tmp $@
 

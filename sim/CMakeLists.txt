@@ -12,6 +12,7 @@ add_library(flowarrest_sim SHARED
     observables.cpp
     preparation.cpp
     simulation.cpp
+    run_record.cpp
     trajectory_io.cpp
     xyz_dump.cpp
 )

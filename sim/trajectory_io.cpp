@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <type_traits>
 
 namespace flowarrest::sim {
 
@@ -561,24 +562,19 @@ void write_run_file(const std::string& path, const ArrestRun& run, const Paramet
         {
             const RunResult r = run.result();
             H5::Group res = file.createGroup("/result");
-            attr_long(res, "arrested", r.arrested ? 1 : 0);
-            attr_double(res, "t_c", r.arrested ? r.t_c : r.t_end);
+            const RunRecord record = make_run_record(run);
+            visit_record_fields(record, [&](RecordFieldName name, const auto& v) {
+                using T = std::decay_t<decltype(v)>;
+                if constexpr (std::is_same_v<T, double>)
+                    attr_double(res, name.attribute, v);
+                else
+                    attr_long(res, name.attribute, static_cast<long>(v));
+            });
             attr_double(res, "t_c_sustained", r.t_c_sustained);
             attr_double(res, "t_c_first_crossing", r.t_c_first_crossing);
             attr_double(res, "t_end", r.t_end);
             attr_string(res, "end", r.arrested ? "arrested" : r.runaway ? "runaway" : "t_max");
-            attr_double(res, "t_max", r.t_max);
-            attr_long(res, "steps", r.steps);
-            attr_double(res, "mu", r.mu);
             attr_double(res, "mu_window", r.mu_window_used);
-            attr_double(res, "phi", r.phi);
-            attr_double(res, "Z", r.Z);
-            attr_double(res, "wall_seconds", r.wall_seconds);
-            attr_double(res, "mu_s", run.config().sim.contact.mu_s);
-            attr_double(res, "tau_a", run.config().tau_a);
-            attr_double(res, "p_a", run.config().p_a);
-            attr_long(res, "N", run.config().n);
-            attr_long(res, "seed", static_cast<long>(run.config().seed));
         }
         write_checkpoint(file, run);
         file.flush(H5F_SCOPE_GLOBAL);
@@ -663,19 +659,15 @@ RunRecord read_run_record(const std::string& path) {
             res.openAttribute(name).read(H5::PredType::NATIVE_LLONG, &v);
             return v;
         };
-        r.mu_s = d("mu_s");
-        r.tau_a = d("tau_a");
-        r.p_a = d("p_a");
-        r.n = static_cast<long>(l("N"));
-        r.seed = static_cast<unsigned long long>(l("seed"));
-        r.arrested = l("arrested") != 0;
-        r.t_c = d("t_c");
-        r.t_max = d("t_max");
-        r.mu = d("mu");
-        r.phi = d("phi");
-        r.Z = d("Z");
-        r.steps = static_cast<long>(l("steps"));
-        r.wall_seconds = d("wall_seconds");
+        visit_record_fields(r, [&](RecordFieldName name, auto& v) {
+            using T = std::decay_t<decltype(v)>;
+            if constexpr (std::is_same_v<T, double>)
+                v = d(name.attribute);
+            else if constexpr (std::is_same_v<T, bool>)
+                v = l(name.attribute) != 0;
+            else
+                v = static_cast<T>(l(name.attribute));
+        });
     } catch (const H5::Exception& e) {
         throw InputError(path + ": cannot read as a simulate run file: " + e.getDetailMsg());
     }

@@ -10,11 +10,12 @@
 //                             cauchy_stress, pk2_stress
 //   /parameters               one attribute per parameter, the seed, the program version
 //   /checkpoint               the full state and the configuration (see SavedRun)
-//   /result                   attrs arrested, t_c, t_c_sustained, t_c_first_crossing, t_end,
-//                             t_max, steps, mu, phi, Z, mu_window, wall_seconds, end, and the
-//                             record fields mu_s, tau_a, p_a, N, seed
+//   /result                   attrs: the record's fields (sim/run_record.hpp: mu_s, tau_a, p_a,
+//                             N, seed, arrested, t_c, t_max, mu, phi, Z, steps, wall_seconds)
+//                             and t_c_sustained, t_c_first_crossing, t_end, end, mu_window
 // Files are written to <path>.tmp and renamed, so a crash never leaves a partial file.
 #include "sim/arrest_run.hpp"
+#include "sim/run_record.hpp"
 
 #include <map>
 #include <string>
@@ -27,17 +28,8 @@ using ParameterList = std::vector<std::pair<std::string, std::string>>;
 void write_run_file(const std::string& path, const ArrestRun& run, const ParameterList& parameters,
                     const std::string& program_version);
 
-// The fields of simulate's TSV record, read back from a run file.
-struct RunRecord {
-    double mu_s = 0, tau_a = 0, p_a = 0;
-    long n = 0;
-    unsigned long long seed = 0;
-    bool arrested = false;
-    double t_c = 0, t_max = 0, mu = 0, phi = 0, Z = 0;
-    long steps = 0;
-    double wall_seconds = 0;
-};
-// Throws IoError naming the file and what is missing.
+// The record (sim/run_record.hpp) of a run file's /result. Throws InputError naming the
+// file and what is missing.
 RunRecord read_run_record(const std::string& path);
 
 // The run's complete state (/checkpoint) and configuration, written with every run file, so
