@@ -66,6 +66,7 @@ add_executable(kill_test cli/kill_test.cpp)
 target_link_libraries(kill_test PRIVATE flowarrest::sim GTest::gtest GTest::gtest_main flowarrest_warnings)
 target_compile_definitions(kill_test PRIVATE SIMULATE_BIN="$<TARGET_FILE:simulate>"
                            POSTPROCESS_BIN="$<TARGET_FILE:postprocess>" TABULATE_BIN="$<TARGET_FILE:tabulate>")
+target_include_directories(kill_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(kill_test simulate postprocess tabulate)
 gtest_discover_tests(kill_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
@@ -76,6 +77,7 @@ target_compile_definitions(corrupt_files_test PRIVATE SIMULATE_BIN="$<TARGET_FIL
                            POSTPROCESS_BIN="$<TARGET_FILE:postprocess>"
                            TABULATE_BIN="$<TARGET_FILE:tabulate>"
                            FUZZ_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/fuzz")
+target_include_directories(corrupt_files_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(corrupt_files_test simulate postprocess tabulate)
 gtest_discover_tests(corrupt_files_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 target_include_directories(corrupt_files_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

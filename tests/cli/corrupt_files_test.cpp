@@ -3,6 +3,7 @@
 // naming the file, exit 2, never a crash (exit >= 128). A full disk during a checkpoint is one
 // line and exit 1, with the previous checkpoint intact.
 #include "sim/trajectory_io.hpp"
+#include "support/cli.hpp"
 
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
@@ -20,51 +21,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+using flowarrest::testing::slurp;
 
-struct Result {
-    int code; // exit code, or 128 + signal
-    std::string err;
-};
+using flowarrest::testing::run_shell;
+
+using Result = flowarrest::testing::CommandResult;
 
 Result run(const std::string& command, const fs::path& dir) {
-    const int status =
-        std::system((command + " > /dev/null 2> " + (dir / "err").string()).c_str());
-    int code = -1;
-    if (WIFEXITED(status))
-        code = WEXITSTATUS(status);
-    else if (WIFSIGNALED(status))
-        code = 128 + WTERMSIG(status);
-    return {code, slurp(dir / "err")};
+    return run_shell(command, dir);
 }
 
-int lines(const std::string& s) {
-    int n = 0;
-    for (char c : s)
-        n += c == '\n';
-    return n;
-}
+int lines(const std::string& s) { return flowarrest::testing::count_lines(s); }
 
-class CorruptFiles : public ::testing::Test {
+class CorruptFiles : public flowarrest::testing::ScratchDirTest {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("flowarrest_corrupt_" +
-                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    fs::path write(const std::string& name, const std::string& bytes) {
-        std::ofstream(dir_ / name, std::ios::binary) << bytes;
-        return dir_ / name;
-    }
-    fs::path dir_;
+    fs::path write(const std::string& name, const std::string& bytes) { return file(name, bytes); }
 };
 
 } // namespace

@@ -5,6 +5,7 @@
 // (the rename of a complete .tmp is the only way it changes). postprocess --out and tabulate
 // --out killed at random moments leave the old file or the new one, never part of one.
 #include "sim/trajectory_io.hpp"
+#include "support/cli.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,12 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace flowarrest;
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+using flowarrest::testing::slurp;
 
 // Starts `sh -c "exec COMMAND"` (so the pid is the program's own) and returns its pid.
 pid_t spawn(const std::string& command) {
@@ -76,18 +72,7 @@ template <class T> bool same_bits(const std::vector<T>& a, const std::vector<T>&
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
-class KillAnyMoment : public ::testing::Test {
-  protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("flowarrest_kill_" +
-                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    fs::path dir_;
-};
+class KillAnyMoment : public flowarrest::testing::ScratchDirTest {};
 
 } // namespace
 

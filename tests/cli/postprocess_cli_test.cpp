@@ -1,5 +1,6 @@
 // postprocess as a user runs it: exit codes, one-line errors, no partial output, the
 // ensemble | powerlaw pipe.
+#include "support/cli.hpp"
 #include "support/tsv.hpp"
 
 #include <gtest/gtest.h>
@@ -20,57 +21,23 @@ using flowarrest::testing::tab_fields;
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-    int code;
-    std::string out, err;
-};
+using flowarrest::testing::CommandResult;
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+using flowarrest::testing::slurp;
 
-class PostprocessCli : public ::testing::Test {
+class PostprocessCli : public flowarrest::testing::ScratchDirTest {
   protected:
-    void SetUp() override {
-        dir_ =
-            fs::temp_directory_path() /
-            ("flowarrest_cli_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-             "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::create_directories(dir_);
-    }
-    void TearDown() override {
-        if (!std::getenv("KEEP_CLI_TEST_FILES"))
-            fs::remove_all(dir_);
-    }
-    fs::path file(const std::string& name, const std::string& text) {
-        const fs::path p = dir_ / name;
-        std::ofstream(p) << text;
-        return p;
-    }
     CommandResult run(const std::string& args, const std::string& stdin_text = "") {
-        const fs::path in = file("stdin.txt", stdin_text);
-        const std::string cmd = std::string(POSTPROCESS_BIN) + " " + args + " < " + in.string() +
-                                " > " + (dir_ / "out.txt").string() + " 2> " +
-                                (dir_ / "err.txt").string();
-        const int status = std::system(cmd.c_str());
-        return {WEXITSTATUS(status), slurp(dir_ / "out.txt"), slurp(dir_ / "err.txt")};
+        return flowarrest::testing::run_shell(std::string(POSTPROCESS_BIN) + " " + args, dir_,
+                                              &stdin_text);
     }
-    fs::path dir_;
 };
 
 // The column line of simulate's records.
 const std::string kRecordHeader =
     "mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s\n";
 
-int count_lines(const std::string& s) {
-    int n = 0;
-    for (char c : s)
-        n += c == '\n';
-    return n;
-}
+using flowarrest::testing::count_lines;
 
 } // namespace
 

@@ -1,5 +1,6 @@
 // simulate as a user runs it: exit codes, one-line errors, no output file on failure,
 // bit-identical runs per seed, the HDF5 run file and its record.
+#include "support/cli.hpp"
 #include "support/tsv.hpp"
 
 #include "sim/trajectory_io.hpp"
@@ -19,46 +20,18 @@ using flowarrest::testing::tab_fields;
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+using flowarrest::testing::slurp;
 
-struct Result {
-    int code;
-    std::string out, err;
-};
+using Result = flowarrest::testing::CommandResult;
 
-class SimulateCli : public ::testing::Test {
+class SimulateCli : public flowarrest::testing::ScratchDirTest {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("flowarrest_sim_cli_" +
-                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
     Result run(const std::string& args) {
-        const std::string cmd = std::string(SIMULATE_BIN) + " " + args + " > " +
-                                (dir_ / "out").string() + " 2> " + (dir_ / "err").string();
-        const int status = std::system(cmd.c_str());
-        return {WEXITSTATUS(status), slurp(dir_ / "out"), slurp(dir_ / "err")};
+        return flowarrest::testing::run_shell(std::string(SIMULATE_BIN) + " " + args, dir_);
     }
-    fs::path file(const std::string& name, const std::string& text) {
-        std::ofstream(dir_ / name) << text;
-        return dir_ / name;
-    }
-    fs::path dir_;
 };
 
-int lines(const std::string& s) {
-    int n = 0;
-    for (char c : s)
-        n += c == '\n';
-    return n;
-}
+int lines(const std::string& s) { return flowarrest::testing::count_lines(s); }
 
 // A run of a few hundred steps: 100 spheres to t = 20.
 const std::string kQuick = "--n 100 --t-max 20 --mu-s 0.5 ";
