@@ -154,6 +154,8 @@ int body(int argc, char** argv) {
             out_path = path;
     } else {
         throw_if_invalid(config.validate());
+        for (const std::string& w : config.warnings())
+            std::fprintf(stderr, "simulate: warning: %s\n", w.c_str());
         owned = std::make_unique<sim::ArrestRun>(config);
     }
     sim::ArrestRun& run = *owned;

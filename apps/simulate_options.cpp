@@ -66,6 +66,9 @@ po::options_description model_options(sim::RunConfig& c, std::uint64_t& seed) {
         "steps, for reset_every")("gamma-dot-min",
                                   po::value<double>(&c.arrest.gamma_dot_min)->default_value(1e-9),
                                   "arrest threshold (paper 1e-9)")(
+        "mobile-gamma-dot", po::value<double>(&c.arrest.mobile_gamma_dot)->default_value(1e-6),
+        "the arrest search starts once the rate has exceeded this (or phi 0.5); scale it with "
+        "sqrt(p_a) like the threshold")(
         "arrest-rate", po::value<std::string>()->default_value("deviatoric"),
         "strain rate the arrest test reads: full sqrt(2 D:D) or deviatoric sqrt(2 D':D')")(
         "arrest-criterion", po::value<std::string>()->default_value("sustained"),

@@ -15,6 +15,30 @@
 
 namespace flowarrest::sim {
 
+namespace {
+// Reduced mass of two of the smallest spheres: masses are D^3 / <D^3> (mean mass 1).
+double lightest_pair_mass(double width) {
+    return 0.5 * std::pow(1.0 - width, 3) / mean_cubed_diameter(width);
+}
+} // namespace
+
+double steps_per_shortest_contact(const RunConfig& config) {
+    return contact_duration(config.sim.contact, lightest_pair_mass(config.width)) / config.sim.dt;
+}
+
+std::vector<std::string> RunConfig::warnings() const {
+    std::vector<std::string> out;
+    const double steps = steps_per_shortest_contact(*this);
+    if (steps < kFewStepsPerContact) {
+        std::ostringstream msg;
+        msg << "dt = " << sim.dt << " resolves the shortest contact in only " << steps
+            << " steps (fewer than " << kFewStepsPerContact
+            << "); the accuracy there is not measured (docs/speed-accuracy.md)";
+        out.push_back(msg.str());
+    }
+    return out;
+}
+
 std::vector<std::string> RunConfig::validate() const {
     auto problems = PolydispersityParams{n, width, 1.0}.validate();
     for (auto& p : sim.validate())
@@ -58,6 +82,15 @@ std::vector<std::string> RunConfig::validate() const {
         problems.push_back(must_be("mu_window", mu_window, ">= 0"));
     if (mu_every < 1)
         problems.push_back(must_be("mu_every", static_cast<double>(mu_every), ">= 1"));
+    if (problems.empty() && steps_per_shortest_contact(*this) < kMinStepsPerContact) {
+        std::ostringstream msg;
+        msg << "dt = " << sim.dt << " resolves the shortest contact in "
+            << steps_per_shortest_contact(*this) << " steps, fewer than " << kMinStepsPerContact
+            << " (contacts pass unresolved and the packing is wrong, docs/speed-accuracy.md); "
+               "use dt <= "
+            << contact_duration(sim.contact, lightest_pair_mass(width)) / kMinStepsPerContact;
+        problems.push_back(msg.str());
+    }
     return problems;
 }
 

@@ -66,7 +66,16 @@ struct RunConfig {
     // 4.3; runaway flows 9-72, and past ~25 the cell can blow up within 50 tau0 (N = 1000).
     double runaway_stretch = 8.0;
     std::vector<std::string> validate() const;
+    // Valid but doubtful settings, one line each (simulate prints them as warnings).
+    std::vector<std::string> warnings() const;
 };
+
+// Time steps per contact of the lightest pair (the shortest contact_duration); validate
+// refuses fewer than kMinStepsPerContact, warnings() flags fewer than kFewStepsPerContact
+// (docs/speed-accuracy.md: measured where the packing stops being resolved).
+double steps_per_shortest_contact(const RunConfig& config);
+inline constexpr double kMinStepsPerContact = 3.0;
+inline constexpr double kFewStepsPerContact = 10.0;
 
 struct RunSample {
     double t, gamma_dot, volumetric_rate, gamma_dot_full, phi, p, tau, mu, Z, sliding_fraction;

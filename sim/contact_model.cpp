@@ -2,7 +2,9 @@
 
 #include "common/errors.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace flowarrest::sim {
@@ -10,6 +12,13 @@ namespace flowarrest::sim {
 namespace {
 bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
 } // namespace
+
+double contact_duration(const ContactParams& contact, double m_eff) {
+    const double stiffness = std::max(contact.k_n, 3.5 * contact.k_t);
+    const double omega2 = stiffness / m_eff - 0.25 * contact.gamma_n * contact.gamma_n;
+    return omega2 > 0.0 ? std::acos(-1.0) / std::sqrt(omega2)
+                        : std::numeric_limits<double>::infinity();
+}
 
 std::vector<std::string> ContactParams::validate() const {
     std::vector<std::string> problems;

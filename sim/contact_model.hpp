@@ -33,6 +33,11 @@ struct ContactParams {
     std::vector<std::string> validate() const;
 };
 
+// Duration of a head-on contact of reduced mass m_eff under the damped linear springs: pi /
+// omega with omega^2 = max(k_n, 7/2 k_t) / m_eff - gamma_n^2 / 4 (the tangential mode of two
+// solid spheres with the radius arm has effective mass 2/7 m_eff). Infinite when overdamped.
+double contact_duration(const ContactParams& contact, double m_eff);
+
 // Geometry and kinematics of one overlapping pair.
 struct ContactGeometry {
     Vec3 n;       // unit normal, from j to i

@@ -93,10 +93,35 @@ TEST_F(SimulateCli, BadInputGivesOneLineExitTwoAndNoFile) {
 }
 
 TEST_F(SimulateCli, BlownUpRunExitsOneNamingTheStep) {
-    const Result r = run("--n 100 --t-max 2000 --dt 1.5 --gamma-n 0 --p 1e-2");
+    // A pressure 1e4 times the paper's collapses the dilute cell within a few steps at a dt
+    // that resolves a contact in 12 steps: the overlap check stops it (measured: step 2).
+    const Result r = run("--n 100 --t-max 2000 --dt 0.15 --p 1");
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_EQ(lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("step "), std::string::npos) << r.err;
+}
+
+TEST_F(SimulateCli, TimeStepsThatDoNotResolveAContactAreRefusedOrFlagged) {
+    // The lightest pair (D = 0.9 at width 0.1) has a contact of pi / sqrt(k_n / m_eff -
+    // gamma_n^2 / 4) = 1.888 tau0. Fewer than 3 steps per contact (dt > 0.629) is refused;
+    // at dt = 1 the run used to finish silently with Z = 0.8 and phi = 0.62 (bench/extremes.sh).
+    const fs::path out = dir_ / "coarse.h5";
+    const Result refused = run("--n 100 --t-max 20 --dt 1 --out " + out.string());
+    EXPECT_EQ(refused.code, 2) << refused.err;
+    EXPECT_EQ(lines(refused.err), 1) << refused.err;
+    EXPECT_NE(refused.err.find("dt = 1 resolves the shortest contact in 1.88"), std::string::npos)
+        << refused.err;
+    EXPECT_NE(refused.err.find("use dt <= 0.629"), std::string::npos) << refused.err;
+    EXPECT_TRUE(refused.out.empty());
+    EXPECT_FALSE(fs::exists(out));
+    // The smallest spheres set the limit: width 0.4 makes the lightest pair 2.9x lighter.
+    EXPECT_EQ(run("--n 100 --t-max 20 --dt 0.5 --width 0.4").code, 2);
+    // Between 3 and 10 steps the run goes ahead with one warning line.
+    const Result coarse = run("--n 100 --t-max 20 --dt 0.5");
+    EXPECT_EQ(coarse.code, 0) << coarse.err;
+    EXPECT_EQ(lines(coarse.err), 1) << coarse.err;
+    EXPECT_NE(coarse.err.find("warning: dt = 0.5"), std::string::npos) << coarse.err;
+    EXPECT_TRUE(run("--n 100 --t-max 20 --dt 0.02").err.empty());
 }
 
 TEST_F(SimulateCli, RunawayFlowEndsCensoredWithAWarningAndCannotBeExtended) {
