@@ -14,6 +14,11 @@ OUT := $(ROOT)/repro/out/$(SCALE)
 # override it).
 seeds_of = $(or $(SEEDS_$(1)_$(2)),$(SEEDS_$(1)),$(SEEDS))
 RUNS := $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(foreach s,$(call seeds_of,$(f),$(t)),$(OUT)/runs/$(f)/$(t)/$(s).tsv)))
+# DONE_ONLY=1: the tables and figures from the runs finished so far (records present and not
+# interrupted), starting none; for a scale spread over sittings.
+ifeq ($(DONE_ONLY),1)
+RUNS := $(foreach r,$(RUNS),$(if $(and $(wildcard $(r)),$(if $(wildcard $(r).exit),,yes)),$(r)))
+endif
 
 .PHONY: all runs extend clean FORCE print-runs slurm slurm-status
 all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
