@@ -84,7 +84,8 @@ try $S "resume: text file" --resume text.h5 --out out.h5
 try $S "resume: missing file" --resume missing.h5 --out out.h5
 try $S "resume with a model option" --resume good.h5 --mu-s 0.2 --out out.h5
 try $S "resume: t_max below the run's" --resume good.h5 --t-max 10 --out out.h5
-try $S "blown-up run (dt 1.5)" --n 100 --t-max 2000 --dt 1.5 --gamma-n 0 --p 1e-2 --out out.h5
+try $S "dt past the contact resolution (dt 1)" --n 100 --t-max 20 --dt 1 --out out.h5
+try $S "blown-up run (p_a 1, dt 0.15)" --n 100 --t-max 2000 --dt 0.15 --p 1 --out out.h5
 try $S "output in a missing folder" --n 100 --t-max 20 --out missing/dir/out.h5
 P=postprocess
 try $P "no subcommand"
