@@ -21,7 +21,7 @@ RUNS := $(foreach r,$(RUNS),$(if $(and $(wildcard $(r)),$(if $(wildcard $(r).exi
 endif
 
 .PHONY: all runs extend clean FORCE print-runs slurm slurm-status
-all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
+all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(OUT)/compare.md $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
 runs: $(RUNS)
 
 # A run depends on its scene file and on a stamp holding the parameters it is run with
@@ -88,6 +88,12 @@ $(OUT)/powerlaw_lognormal.tsv: $(OUT)/ensemble.tsv
 
 $(OUT)/table_lognormal.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_lognormal.tsv
 	$(BIN)/tabulate --out $@ $^
+
+# Beside the paper: both fits against the PRL's values and issue 10's targets.
+$(OUT)/compare.md: $(OUT)/table.tsv $(OUT)/table_lognormal.tsv $(ROOT)/repro/compare_paper.sh
+	{ bash $(ROOT)/repro/compare_paper.sh $(OUT)/table.tsv "mean t_c of arrested runs (PRL)"; echo; \
+	  bash $(ROOT)/repro/compare_paper.sh $(OUT)/table_lognormal.tsv "censored log-normal mean"; } > $@.tmp
+	mv $@.tmp $@
 
 $(OUT)/table.md: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
 	$(BIN)/tabulate --format markdown --out $@ $^
