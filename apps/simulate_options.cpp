@@ -3,10 +3,13 @@
 
 #include "apps/cli.hpp"
 #include "common/errors.hpp"
+#include "sim/run_config_fields.hpp"
 
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
+#include <string>
+#include <type_traits>
 #include <utility>
 
 namespace po = boost::program_options;
@@ -189,54 +192,24 @@ void SimulateOptions::finish() {
 }
 
 sim::ParameterList parameter_list(const sim::RunConfig& c) {
-    const auto& ct = c.sim.contact;
-    auto f = [](double v) { return format_number(v); };
-    return {{"n", std::to_string(c.n)},
-            {"width", f(c.width)},
-            {"phi0", f(c.phi0)},
-            {"seed", std::to_string(c.seed)},
-            {"mu_s", f(ct.mu_s)},
-            {"k_n", f(ct.k_n)},
-            {"k_t", f(ct.k_t)},
-            {"gamma_n", f(ct.gamma_n)},
-            {"gamma_t", f(ct.gamma_t)},
-            {"torque_arm", ct.torque_arm == sim::TorqueArm::radius ? "radius" : "contact_point"},
-            {"dt", f(c.sim.dt)},
-            {"skin", f(c.sim.skin)},
-            {"sort_interval", std::to_string(c.sim.sort_interval)},
-            {"drag", f(c.sim.drag)},
-            {"finite_check_interval", std::to_string(c.sim.finite_check_interval)},
-            {"max_overlap_ratio", f(c.sim.max_overlap_ratio)},
-            {"p_a", f(c.p_a)},
-            {"tau_a", f(c.tau_a)},
-            {"cell_mass_factor", f(c.cell_mass_factor)},
-            {"cell_mass", f(sim::ArrestRun::cell_mass(c))},
-            {"mass_reference_n", std::to_string(c.mass_reference_n)},
-            {"cell_damping", f(c.cell_damping)},
-            {"reference", sim::to_string(c.reference)},
-            {"reference_reset_interval", std::to_string(c.reference_reset_interval)},
-            {"control", sim::to_string(c.control)},
-            {"volume_mass_factor", f(c.volume_mass_factor)},
-            {"volume_mass", f(sim::ArrestRun::volume_mass(c))},
-            {"volume_damping", f(c.volume_damping)},
-            {"volume_quench", sim::to_string(c.volume_quench)},
-            {"volume_quench_count", std::to_string(c.volume_quench_count)},
-            {"t_max", f(c.t_max)},
-            {"hold_time", f(c.hold_time)},
-            {"runaway_width_factor", f(c.runaway_width_factor)},
-            {"runaway_stretch", f(c.runaway_stretch)},
-            {"gamma_dot_min", f(c.arrest.gamma_dot_min)},
-            {"mobile_gamma_dot", f(c.arrest.mobile_gamma_dot)},
-            {"mobile_phi", f(c.arrest.mobile_phi)},
-            {"sustain_time", f(c.arrest.sustain_time)},
-            {"arrest_rate", sim::to_string(c.arrest.rate)},
-            {"arrest_criterion", sim::to_string(c.arrest.criterion)},
-            {"mu_window", f(c.mu_window)},
-            {"mu_every", std::to_string(c.mu_every)},
-            {"sampling", c.sampling == sim::Sampling::linear ? "linear" : "log"},
-            {"samples_per_decade", f(c.samples_per_decade)},
-            {"sample_interval", f(c.sample_interval)}};
+    sim::ParameterList out;
+    sim::visit_config_fields(c, [&](const char* name, const auto& v, sim::Stored) {
+        using T = std::decay_t<decltype(v)>;
+        std::string text;
+        if constexpr (std::is_same_v<T, double>)
+            text = format_number(v);
+        else if constexpr (std::is_same_v<T, sim::Sampling>)
+            text = v == sim::Sampling::linear ? "linear" : "log"; // the option's spelling
+        else if constexpr (std::is_enum_v<T>)
+            text = sim::to_string(v);
+        else
+            text = std::to_string(v);
+        out.emplace_back(name, text);
+    });
+    // Derived, for the reader: the cell masses the factors resolve to.
+    out.emplace_back("cell_mass", format_number(sim::ArrestRun::cell_mass(c)));
+    out.emplace_back("volume_mass", format_number(sim::ArrestRun::volume_mass(c)));
+    return out;
 }
-
 
 } // namespace flowarrest::cli

@@ -1,5 +1,7 @@
 #include "sim/trajectory_io.hpp"
 
+#include "sim/run_config_fields.hpp"
+
 #include "common/errors.hpp"
 
 #include <H5Cpp.h>
@@ -222,24 +224,22 @@ long get_l(const H5::Group& g, const std::string& name, const std::string& path)
     return static_cast<long>(v);
 }
 
-// An enum attribute: written by name; run files written before that hold the ordinal, which
-// is read through `ordinals` (the enum's order then).
-template <class E>
-E get_enum(const H5::Group& g, const std::string& name, const std::string& path,
-           std::initializer_list<E> ordinals) {
+// An enum attribute: written by name; the oldest run files hold some as the ordinal of
+// EnumValues' frozen order (sim/run_config_fields.hpp).
+template <class E> E get_enum(const H5::Group& g, const std::string& name, const std::string& path) {
     if (!g.attrExists(name))
         throw InputError(path + ": checkpoint has no attribute " + name);
     if (g.openAttribute(name).getTypeClass() == H5T_STRING) {
         const std::string text = get_s(g, name, path);
-        for (E e : ordinals)
-            if (text == to_string(e))
-                return e;
+        if (const auto e = enum_from_name<E>(text))
+            return *e;
         throw InputError(path + ": checkpoint " + name + " '" + text + "' is unknown");
     }
     const long k = get_l(g, name, path);
-    if (k < 0 || k >= static_cast<long>(ordinals.size()))
+    const auto& all = EnumValues<E>::all;
+    if (k < 0 || k >= static_cast<long>(std::size(all)))
         throw InputError(path + ": checkpoint " + name + " " + std::to_string(k) + " is invalid");
-    return *(ordinals.begin() + k);
+    return all[k];
 }
 
 constexpr std::size_t kSampleWidth = 12 + 27;
@@ -279,135 +279,54 @@ RunSample sample_from(const double* in) {
 }
 
 void write_config(H5::Group& g, const RunConfig& c) {
-    put_l(g, "n", c.n);
-    put_d(g, "width", c.width);
-    put_d(g, "phi0", c.phi0);
-    put_l(g, "seed", static_cast<long>(c.seed));
-    const auto& ct = c.sim.contact;
-    put_d(g, "k_n", ct.k_n);
-    put_d(g, "k_t", ct.k_t);
-    put_d(g, "gamma_n", ct.gamma_n);
-    put_d(g, "gamma_t", ct.gamma_t);
-    put_d(g, "mu_s", ct.mu_s);
-    attr_string(g, "torque_arm", to_string(ct.torque_arm)); // enums by name, not ordinal
-    put_d(g, "dt", c.sim.dt);
-    put_d(g, "skin", c.sim.skin);
-    put_d(g, "drag", c.sim.drag);
-    put_d(g, "max_overlap_ratio", c.sim.max_overlap_ratio);
-    put_l(g, "finite_check_interval", c.sim.finite_check_interval);
-    put_l(g, "sort_interval", c.sim.sort_interval);
-    put_d(g, "p_a", c.p_a);
-    put_d(g, "tau_a", c.tau_a);
-    put_d(g, "cell_mass_factor", c.cell_mass_factor);
-    put_d(g, "cell_damping", c.cell_damping);
-    attr_string(g, "reference", to_string(c.reference));
-    put_l(g, "reference_reset_interval", c.reference_reset_interval);
-    attr_string(g, "control", to_string(c.control)); // by name: enum order may change
-    put_d(g, "volume_mass_factor", c.volume_mass_factor);
-    put_d(g, "volume_damping", c.volume_damping);
-    attr_string(g, "volume_quench", to_string(c.volume_quench));
-    put_l(g, "volume_quench_count", c.volume_quench_count);
-    put_l(g, "mass_reference_n", c.mass_reference_n);
-    put_d(g, "t_max", c.t_max);
-    put_d(g, "hold_time", c.hold_time);
-    put_d(g, "runaway_width_factor", c.runaway_width_factor);
-    put_d(g, "runaway_stretch", c.runaway_stretch);
-    put_d(g, "gamma_dot_min", c.arrest.gamma_dot_min);
-    put_d(g, "mobile_gamma_dot", c.arrest.mobile_gamma_dot);
-    put_d(g, "mobile_phi", c.arrest.mobile_phi);
-    put_d(g, "sustain_time", c.arrest.sustain_time);
-    attr_string(g, "arrest_rate", to_string(c.arrest.rate));
-    attr_string(g, "arrest_criterion", to_string(c.arrest.criterion));
-    attr_string(g, "sampling", to_string(c.sampling));
-    put_d(g, "samples_per_decade", c.samples_per_decade);
-    put_d(g, "sample_interval", c.sample_interval);
-    put_d(g, "mu_window", c.mu_window);
-    put_l(g, "mu_every", c.mu_every);
+    visit_config_fields(c, [&](const char* name, const auto& v, Stored) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, double>)
+            put_d(g, name, v);
+        else if constexpr (std::is_enum_v<T>)
+            attr_string(g, name, to_string(v)); // by name: an ordinal would change with the enum
+        else
+            put_l(g, name, static_cast<long>(v));
+    });
 }
 
 RunConfig read_config(const H5::Group& g, const std::string& path) {
     RunConfig c;
-    c.n = get_l(g, "n", path);
-    c.width = get_d(g, "width", path);
-    c.phi0 = get_d(g, "phi0", path);
-    c.seed = static_cast<std::uint64_t>(get_l(g, "seed", path));
-    auto& ct = c.sim.contact;
-    ct.k_n = get_d(g, "k_n", path);
-    ct.k_t = get_d(g, "k_t", path);
-    ct.gamma_n = get_d(g, "gamma_n", path);
-    ct.gamma_t = get_d(g, "gamma_t", path);
-    ct.mu_s = get_d(g, "mu_s", path);
-    ct.torque_arm =
-        get_enum(g, "torque_arm", path, {TorqueArm::radius, TorqueArm::contact_point});
-    c.sim.dt = get_d(g, "dt", path);
-    c.sim.skin = get_d(g, "skin", path);
-    c.sim.drag = get_d(g, "drag", path);
-    c.sim.max_overlap_ratio = get_d(g, "max_overlap_ratio", path);
-    c.sim.finite_check_interval = get_l(g, "finite_check_interval", path);
-    c.sim.sort_interval = get_l(g, "sort_interval", path);
-    c.p_a = get_d(g, "p_a", path);
-    c.tau_a = get_d(g, "tau_a", path);
-    c.cell_mass_factor = get_d(g, "cell_mass_factor", path);
-    c.cell_damping = get_d(g, "cell_damping", path);
-    c.reference = get_enum(g, "reference", path,
-                           {ReferencePolicy::flip_consistent, ReferencePolicy::fixed,
-                            ReferencePolicy::reset_every, ReferencePolicy::current});
-    c.reference_reset_interval = get_l(g, "reference_reset_interval", path);
-    // Absent from run files written before the control modes existed: the PK2 control they
-    // all used, with a single cell mass and no volume drag or quench.
-    if (g.attrExists("control")) {
-        const std::string mode = get_s(g, "control", path);
-        const auto m = control_mode_from_string(mode);
-        if (!m)
-            throw InputError(path + ": checkpoint control mode '" + mode + "' is unknown");
-        c.control = *m;
-        c.volume_mass_factor = get_d(g, "volume_mass_factor", path);
-        c.volume_damping = get_d(g, "volume_damping", path);
-        const std::string quench = get_s(g, "volume_quench", path);
-        const auto q = volume_quench_from_string(quench);
-        if (!q)
-            throw InputError(path + ": checkpoint volume quench '" + quench + "' is unknown");
-        c.volume_quench = *q;
-        c.volume_quench_count = g.attrExists("volume_quench_count")
-                                    ? get_l(g, "volume_quench_count", path)
-                                    : 1; // the first version quenched once
-    } else {
+    visit_config_fields(c, [&](const char* name, auto& v, Stored stored) {
+        if (stored == Stored::optional && !g.attrExists(name))
+            return;
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, double>)
+            v = get_d(g, name, path);
+        else if constexpr (std::is_enum_v<T>)
+            v = get_enum<T>(g, name, path);
+        else
+            v = static_cast<T>(get_l(g, name, path));
+    });
+    // What the optional fields meant in the run files written before them.
+    if (!g.attrExists("control")) {
+        // Before the control modes: the PK2 control, one mass for the whole cell, no volume
+        // drag or quench.
         c.control = ControlMode::pk2;
-        c.volume_mass_factor = c.cell_mass_factor; // one mass for the whole cell
+        c.volume_mass_factor = c.cell_mass_factor;
         c.volume_damping = 0.0;
         c.volume_quench = VolumeQuench::off;
-    }
-    // Absent from run files written before it existed: masses from the run's own N.
-    c.mass_reference_n =
-        g.attrExists("mass_reference_n") ? get_l(g, "mass_reference_n", path) : 0;
-    c.t_max = get_d(g, "t_max", path);
-    c.hold_time = get_d(g, "hold_time", path);
-    // Absent from run files written before the runaway criteria existed: their defaults.
-    if (g.attrExists("runaway_width_factor"))
-        c.runaway_width_factor = get_d(g, "runaway_width_factor", path);
-    if (g.attrExists("runaway_stretch"))
-        c.runaway_stretch = get_d(g, "runaway_stretch", path);
-    c.arrest.gamma_dot_min = get_d(g, "gamma_dot_min", path);
-    c.arrest.mobile_gamma_dot = get_d(g, "mobile_gamma_dot", path);
-    c.arrest.mobile_phi = get_d(g, "mobile_phi", path);
-    c.arrest.sustain_time = get_d(g, "sustain_time", path);
-    // Absent from older run files: the PRL's deviatoric rate and first crossing.
-    if (g.attrExists("arrest_rate")) {
-        const auto rate = arrest_rate_from_string(get_s(g, "arrest_rate", path));
-        const auto criterion = arrest_criterion_from_string(get_s(g, "arrest_criterion", path));
-        if (!rate || !criterion)
-            throw InputError(path + ": checkpoint arrest rate or criterion is unknown");
-        c.arrest.rate = *rate;
-        c.arrest.criterion = *criterion;
     } else {
+        for (const char* name : {"volume_mass_factor", "volume_damping", "volume_quench"})
+            if (!g.attrExists(name))
+                throw InputError(path + ": checkpoint has no attribute " + name);
+        if (!g.attrExists("volume_quench_count"))
+            c.volume_quench_count = 1; // the first version quenched once
+    }
+    if (!g.attrExists("mass_reference_n"))
+        c.mass_reference_n = 0; // masses from the run's own N
+    if (g.attrExists("arrest_rate") != g.attrExists("arrest_criterion"))
+        throw InputError(path + ": checkpoint has one of arrest_rate and arrest_criterion");
+    if (!g.attrExists("arrest_rate")) { // the PRL's deviatoric rate and first crossing
         c.arrest.rate = ArrestRate::deviatoric;
         c.arrest.criterion = ArrestCriterion::first_crossing;
     }
-    c.sampling = get_enum(g, "sampling", path, {Sampling::logarithmic, Sampling::linear});
-    c.samples_per_decade = get_d(g, "samples_per_decade", path);
-    c.sample_interval = get_d(g, "sample_interval", path);
-    c.mu_window = get_d(g, "mu_window", path);
-    c.mu_every = get_l(g, "mu_every", path);
+    // runaway_width_factor, runaway_stretch: absent before the runaway criteria; the defaults.
     return c;
 }
 

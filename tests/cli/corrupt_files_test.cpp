@@ -177,3 +177,65 @@ TEST_F(CorruptFiles, PlaceholderSequencesInArgumentsAreRefusedNotLoopedOn) {
         EXPECT_NE(r.err.find("%name%"), std::string::npos) << r.err;
     }
 }
+
+// Run files written before the config fields became a table (sim/run_config_fields.hpp) read
+// with the meaning they had: an HDF5 file at byte 0 (no checksum header), three enums stored
+// as ordinals of the frozen order, and without the fields added since (control modes, mass
+// reference, arrest rate and criterion, runaway criteria).
+TEST_F(CorruptFiles, OlderRunFilesReadWithTheMeaningTheyHad) {
+    const fs::path current = dir_ / "current.h5";
+    ASSERT_EQ(run(std::string(SIMULATE_BIN) + " --n 100 --t-max 20 --out " + current.string(),
+                  dir_)
+                  .code,
+              0);
+    const fs::path old = dir_ / "old.h5";
+    {
+        H5::H5File src(current.string(), H5F_ACC_RDONLY);
+        H5::H5File dst(old.string(), H5F_ACC_TRUNC);
+        for (const char* object : {"/checkpoint", "/result", "/parameters"})
+            ASSERT_GE(H5Ocopy(src.getId(), object, dst.getId(), object, H5P_DEFAULT, H5P_DEFAULT),
+                      0);
+        H5::Group cfg = dst.openGroup("/checkpoint/config");
+        for (const char* name :
+             {"control", "volume_mass_factor", "volume_damping", "volume_quench",
+              "volume_quench_count", "mass_reference_n", "arrest_rate", "arrest_criterion",
+              "runaway_width_factor", "runaway_stretch"})
+            cfg.removeAttr(name);
+        const std::pair<const char*, long> ordinals[] = {
+            {"torque_arm", 1}, {"reference", 3}, {"sampling", 1}};
+        for (const auto& [name, value] : ordinals) {
+            cfg.removeAttr(name);
+            cfg.createAttribute(name, H5::PredType::NATIVE_LONG, H5::DataSpace())
+                .write(H5::PredType::NATIVE_LONG, &value);
+        }
+    }
+    const flowarrest::sim::RunConfig now = flowarrest::sim::read_checkpoint(current.string()).config;
+    const flowarrest::sim::RunConfig c = flowarrest::sim::read_checkpoint(old.string()).config;
+    using namespace flowarrest::sim;
+    EXPECT_EQ(c.sim.contact.torque_arm, TorqueArm::contact_point); // ordinal 1
+    EXPECT_EQ(c.reference, ReferencePolicy::current);              // ordinal 3
+    EXPECT_EQ(c.sampling, Sampling::linear);                       // ordinal 1
+    EXPECT_EQ(c.control, ControlMode::pk2);
+    EXPECT_EQ(c.volume_mass_factor, c.cell_mass_factor);
+    EXPECT_EQ(c.volume_damping, 0.0);
+    EXPECT_EQ(c.volume_quench, VolumeQuench::off);
+    EXPECT_EQ(c.mass_reference_n, 0);
+    EXPECT_EQ(c.arrest.rate, ArrestRate::deviatoric);
+    EXPECT_EQ(c.arrest.criterion, ArrestCriterion::first_crossing);
+    EXPECT_EQ(c.runaway_stretch, RunConfig{}.runaway_stretch);
+    // Everything else as written.
+    EXPECT_EQ(c.n, now.n);
+    EXPECT_EQ(c.seed, now.seed);
+    EXPECT_EQ(c.sim.dt, now.sim.dt);
+    EXPECT_EQ(c.arrest.gamma_dot_min, now.arrest.gamma_dot_min);
+    EXPECT_EQ(c.t_max, now.t_max);
+    // The current file round-trips every field of the table.
+    RunConfig expected;
+    expected.n = 100;
+    expected.t_max = 20;
+    EXPECT_EQ(now.control, expected.control);
+    EXPECT_EQ(now.volume_quench, expected.volume_quench);
+    EXPECT_EQ(now.mass_reference_n, expected.mass_reference_n);
+    EXPECT_EQ(now.arrest.criterion, expected.arrest.criterion);
+    EXPECT_EQ(now.sampling, expected.sampling);
+}
