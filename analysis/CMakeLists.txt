@@ -5,6 +5,7 @@ add_library(flowarrest_analysis SHARED
     bootstrap.cpp
     divergence_fit.cpp
     model_comparison.cpp
+    two_sample.cpp
     table_io.cpp
     gsl_support.cpp
 )

@@ -26,6 +26,8 @@ Subcommands (one sample of arrest times; FILE is numbers one per line, TSV or CS
   compare     log-normal against exponential, power law and stretched exponential (Vuong)
   survival    Kaplan-Meier survival function C(t_c) with a Greenwood band
   bootstrap   mean t_c and Delta = std/mean with percentile and BCa intervals
+  ks          two samples (FILE_A FILE_B): exact two-sample Kolmogorov-Smirnov D and p of
+              their arrest times (censored runs left out and counted)
 Subcommands over tables:
   ensemble    simulate's TSV records or HDF5 run files grouped by (mu_s, tau_a)
   powerlaw    fit tbar - t0 = A (mu_c - mu)^-alpha per mu_s (reads ensemble's output)
@@ -67,7 +69,7 @@ int body(int argc, char** argv) {
         return cli::kExitOk;
     }
     const std::set<std::string> known{"lognormal", "compare",  "survival",
-                                      "bootstrap", "ensemble", "powerlaw"};
+                                      "bootstrap", "ensemble", "powerlaw", "ks"};
     if (!known.count(command))
         throw cli::UsageError("unknown subcommand '" + command + "'");
 
@@ -75,7 +77,7 @@ int body(int argc, char** argv) {
     common.add_options()("help,h", "this help")(
         "out,o", po::value<std::string>()->default_value("-"),
         "output file (written atomically), - = stdout")("json", "JSON instead of TSV");
-    po::options_description sample("Sample (lognormal, compare, survival, bootstrap)");
+    po::options_description sample("Sample (lognormal, compare, survival, bootstrap, ks)");
     sample.add_options()("column", po::value<std::string>()->default_value(""),
                          "column of times (default t_c, else t, else the first)")(
         "arrested-column", po::value<std::string>()->default_value(""),
@@ -131,7 +133,9 @@ int body(int argc, char** argv) {
     if (!(confidence > 0.0 && confidence < 1.0))
         throw ConfigError("--confidence must be in (0, 1) (got " + std::to_string(confidence) +
                           ")");
-    if (command != "ensemble" && files.size() != 1)
+    if (command == "ks" && files.size() != 2)
+        throw cli::UsageError("ks reads two files (got " + std::to_string(files.size()) + ")");
+    if (command != "ensemble" && command != "ks" && files.size() != 1)
         throw cli::UsageError(command + " reads one file (got " + std::to_string(files.size()) +
                               ")");
 
@@ -192,7 +196,10 @@ int body(int argc, char** argv) {
         if (vm.count("t-max"))
             columns.t_max = vm["t-max"].as<double>();
         const auto s = postprocess::extract_sample(load_table(files[0]), columns);
-        if (command == "lognormal") {
+        if (command == "ks") {
+            const auto b = postprocess::extract_sample(load_table(files[1]), columns);
+            table = postprocess::ks_command(s, b);
+        } else if (command == "lognormal") {
             table = postprocess::lognormal_command(s);
         } else if (command == "compare") {
             table = postprocess::compare_command(s, vm["x-min"].as<double>());

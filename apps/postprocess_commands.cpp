@@ -5,6 +5,7 @@
 #include "analysis/bootstrap.hpp"
 #include "analysis/lognormal.hpp"
 #include "analysis/model_comparison.hpp"
+#include "analysis/two_sample.hpp"
 #include "apps/cli.hpp"
 
 #include <algorithm>
@@ -125,6 +126,28 @@ OutputTable compare_command(const Sample& sample, double x_min) {
         row.push_back(f.ok() ? std::string("ok") : std::string(to_string(f.status)));
         out.rows.push_back(std::move(row));
     }
+    return out;
+}
+
+OutputTable ks_command(const Sample& a, const Sample& b) {
+    auto arrested_times = [](const Sample& s) {
+        std::vector<double> t;
+        for (std::size_t k = 0; k < s.t.size(); ++k)
+            if (s.arrested.empty() || s.arrested[k])
+                t.push_back(s.t[k]);
+        return t;
+    };
+    const std::vector<double> ta = arrested_times(a), tb = arrested_times(b);
+    const auto r = analysis::ks_two_sample(ta, tb);
+    if (!r.ok())
+        throw NumericalError("ks: " + r.message + " (arrested runs: " +
+                             std::to_string(ta.size()) + " and " + std::to_string(tb.size()) +
+                             ")");
+    OutputTable out;
+    out.columns = {"n_a", "n_b", "censored_a", "censored_b", "statistic", "p_value"};
+    out.rows.push_back({static_cast<long>(ta.size()), static_cast<long>(tb.size()),
+                        static_cast<long>(a.t.size() - ta.size()),
+                        static_cast<long>(b.t.size() - tb.size()), r.statistic, r.p_value});
     return out;
 }
 

@@ -34,6 +34,8 @@ Sample extract_sample(const analysis::Table& table, const SampleColumns& columns
 OutputTable lognormal_command(const Sample& sample);
 OutputTable compare_command(const Sample& sample, double x_min);
 OutputTable survival_command(const Sample& sample, const analysis::SurvivalOptions& options);
+// Two-sample KS of the arrest times of two samples (censored runs left out and counted).
+OutputTable ks_command(const Sample& a, const Sample& b);
 struct BootstrapSettings {
     long resamples = 100000;
     std::uint64_t seed = 1;

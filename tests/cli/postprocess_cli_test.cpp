@@ -258,3 +258,27 @@ TEST_F(PostprocessCli, EnsemblePipesIntoPowerlaw) {
     ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
     EXPECT_EQ(slurp(dir_ / "pipe.txt"), p.out);
 }
+
+namespace {
+TEST_F(PostprocessCli, KsComparesTheArrestTimesOfTwoFiles) {
+    // scipy: ks_2samp([1,2,2,3,4,5], [2,3,3,6,7], method="exact") = (0.4, 0.6883116883116883);
+    // the censored rows (arrested = 0) are left out and counted.
+    const fs::path a = file("a.tsv", "t_c\tarrested\n1\t1\n2\t1\n2\t1\n3\t1\n4\t1\n5\t1\n9\t0\n");
+    const fs::path b = file("b.tsv", "t_c\tarrested\n2\t1\n3\t1\n3\t1\n6\t1\n7\t1\n");
+    const CommandResult r = run("ks " + a.string() + " " + b.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("n_a\tn_b\tcensored_a\tcensored_b\tstatistic\tp_value\n6\t5\t1\t0\t0.4\t"
+                         "0.68831168831168"),
+              std::string::npos)
+        << r.out;
+    const CommandResult one = run("ks " + a.string());
+    EXPECT_EQ(one.code, 2);
+    EXPECT_EQ(count_lines(one.err), 1) << one.err;
+    const fs::path none = file("none.tsv", "t_c\tarrested\n5\t0\n");
+    const CommandResult empty = run("ks " + a.string() + " " + none.string() + " --out " +
+                                    (dir_ / "ks.tsv").string());
+    EXPECT_NE(empty.code, 0);
+    EXPECT_EQ(count_lines(empty.err), 1) << empty.err;
+    EXPECT_FALSE(fs::exists(dir_ / "ks.tsv"));
+}
+} // namespace

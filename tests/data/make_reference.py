@@ -153,3 +153,20 @@ for label, xmin in (("min", float(t_obs.min())), ("q20", float(np.quantile(t_obs
                      float(pw.sum()), R, p_value))
 write("comparison_sample.ref.tsv",
       ["x_min_rule", "x_min", "law", "p0", "p1", "log_likelihood", "ratio", "p_value"], rows)
+
+# Two-sample Kolmogorov-Smirnov (analysis/two_sample): exact p-values of scipy's ks_2samp for
+# log-normal samples of several sizes, equal and shifted laws. One line per sample
+# ("sample", case, a|b, comma-separated values) and per expectation ("expect", case, D, p).
+ks_rng = np.random.default_rng(5)
+with open(os.path.join(out, "ks_two_sample.tsv"), "w") as f:
+    f.write("# two-sample KS references: scipy %s stats.ks_2samp(method='exact'); rows: case, "
+            "sample (a|b), values (comma-separated); then case, statistic, p_value\n"
+            % __import__("scipy").__version__)
+    for k, (n, m, shift) in enumerate([(5, 7, 0.0), (24, 24, 0.3), (20, 30, 1.0), (100, 80, 0.2),
+                                       (12, 24, 0.0), (200, 200, 0.5)]):
+        a = ks_rng.lognormal(8, 0.5, n)
+        b = ks_rng.lognormal(8 + shift, 0.5, m)
+        r = stats.ks_2samp(a, b, method="exact")
+        f.write("sample\t%d\ta\t%s\n" % (k, ",".join(repr(float(v)) for v in a)))
+        f.write("sample\t%d\tb\t%s\n" % (k, ",".join(repr(float(v)) for v in b)))
+        f.write("expect\t%d\t%r\t%r\n" % (k, float(r.statistic), float(r.pvalue)))
