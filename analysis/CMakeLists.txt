@@ -6,6 +6,7 @@ add_library(flowarrest_analysis SHARED
     divergence_fit.cpp
     model_comparison.cpp
     two_sample.cpp
+    campaign.cpp
     table_io.cpp
     gsl_support.cpp
 )

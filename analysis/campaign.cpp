@@ -1,0 +1,339 @@
+#include "analysis/campaign.hpp"
+
+#include "analysis/lognormal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace flowarrest::analysis {
+
+const char* to_string(CampaignPhase p) {
+    switch (p) {
+    case CampaignPhase::bracket:
+        return "bracket";
+    case CampaignPhase::design:
+        return "design";
+    case CampaignPhase::refine:
+        return "refine";
+    case CampaignPhase::done:
+        return "done";
+    }
+    return "?";
+}
+
+std::vector<std::string> CampaignSettings::validate() const {
+    std::vector<std::string> problems;
+    auto check = [&](bool ok, const std::string& what) {
+        if (!ok)
+            problems.push_back(what);
+    };
+    check(ratio_lo > 0 && ratio_hi > ratio_lo && std::isfinite(ratio_hi),
+          "the first bracket needs 0 < ratio_lo < ratio_hi");
+    check(bracket_seeds >= 1 && design_seeds >= 2 && seeds_per_step >= 1,
+          "seeds per ratio must be >= 1 (design >= 2)");
+    check(bracket_width > 0, "bracket_width must be > 0");
+    check(!design.empty() && std::all_of(design.begin(), design.end(),
+                                         [](double f) { return f > 0 && f <= 1; }),
+          "design fractions must be in (0, 1]");
+    check(target_half_width > 0, "target_half_width must be > 0");
+    check(confidence > 0 && confidence < 1, "confidence must be in (0, 1)");
+    check(max_runs >= 1, "max_runs must be >= 1");
+    check(extend_factor > 1, "extend_factor must be > 1");
+    check(extend_probability > 0 && extend_probability <= 1, "extend_probability must be in (0, 1]");
+    check(t_max > 0 && std::isfinite(t_max), "t_max must be > 0");
+    return problems;
+}
+
+namespace {
+
+struct Group {
+    double ratio = 0;
+    std::vector<const CampaignRun*> runs;
+    long arrested = 0;
+    std::uint64_t max_seed = 0;
+    double fraction() const { return static_cast<double>(arrested) / static_cast<double>(runs.size()); }
+};
+
+// Ratios closer than this (relative) are the same ratio.
+bool same_ratio(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b)); }
+
+std::vector<Group> group_by_ratio(std::span<const CampaignRun> runs) {
+    std::vector<Group> groups;
+    for (const CampaignRun& r : runs) {
+        auto g = std::find_if(groups.begin(), groups.end(),
+                              [&](const Group& x) { return same_ratio(x.ratio, r.ratio); });
+        if (g == groups.end()) {
+            groups.push_back(Group{r.ratio, {}, 0, 0});
+            g = groups.end() - 1;
+        }
+        g->runs.push_back(&r);
+        g->arrested += r.arrested ? 1 : 0;
+        g->max_seed = std::max(g->max_seed, r.seed);
+    }
+    std::sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) { return a.ratio < b.ratio; });
+    return groups;
+}
+
+const Group* find_group(const std::vector<Group>& groups, double ratio) {
+    for (const Group& g : groups)
+        if (same_ratio(g.ratio, ratio))
+            return &g;
+    return nullptr;
+}
+
+// `count` new seeds at `ratio`, after the largest seed used there.
+void request_new(std::vector<RunRequest>& out, const std::vector<Group>& groups, double ratio,
+                 int count, double t_max) {
+    const Group* g = find_group(groups, ratio);
+    const std::uint64_t first = g ? g->max_seed + 1 : 1;
+    for (int k = 0; k < count; ++k)
+        out.push_back(RunRequest{ratio, first + static_cast<std::uint64_t>(k), t_max, false});
+}
+
+double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+struct FittedPoint {
+    CampaignPoint point;
+    LognormalFit law;
+    const Group* group = nullptr;
+};
+
+std::vector<FittedPoint> fit_points(const std::vector<Group>& groups, double up_to, double confidence) {
+    std::vector<FittedPoint> out;
+    for (const Group& g : groups) {
+        if (g.ratio > up_to * (1 + 1e-12) || g.arrested == 0)
+            continue;
+        std::vector<double> t;
+        std::vector<std::uint8_t> flag;
+        double mu_sum = 0;
+        for (const CampaignRun* r : g.runs) {
+            t.push_back(r->t);
+            flag.push_back(r->arrested ? 1 : 0);
+            if (r->arrested)
+                mu_sum += r->mu;
+        }
+        const LognormalFit law = fit_lognormal_censored(t, flag);
+        const MeanInterval mean = lognormal_mean_interval(law, confidence);
+        if (!law.ok() || !mean.ok)
+            continue;
+        FittedPoint p;
+        p.point = {g.ratio, mu_sum / static_cast<double>(g.arrested), mean.estimate, mean.low, mean.high,
+                   static_cast<long>(g.runs.size()), g.arrested};
+        p.law = law;
+        p.group = &g;
+        out.push_back(p);
+    }
+    return out;
+}
+
+DivergenceFit fit_of(const std::vector<CampaignPoint>& pts, double confidence) {
+    std::vector<double> mu, mean, lo, hi;
+    for (const auto& p : pts) {
+        mu.push_back(p.mu);
+        mean.push_back(p.mean);
+        lo.push_back(p.lo);
+        hi.push_back(p.hi);
+    }
+    DivergenceOptions options;
+    options.confidence = confidence;
+    return fit_divergence(mu, mean, lo, hi, options);
+}
+
+std::string fmt(double v) {
+    std::ostringstream s;
+    s.precision(4);
+    s << v;
+    return s.str();
+}
+
+} // namespace
+
+CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const CampaignSettings& s) {
+    CampaignStep step;
+    const std::vector<Group> groups = group_by_ratio(runs);
+    const long started = static_cast<long>(runs.size());
+    const bool budget_spent = started >= s.max_runs;
+
+    // 1. Bracket.
+    const Group* lo = find_group(groups, s.ratio_lo);
+    const Group* hi = find_group(groups, s.ratio_hi);
+    if (!budget_spent && (!lo || !hi)) {
+        if (!lo)
+            request_new(step.requests, groups, s.ratio_lo, s.bracket_seeds, s.t_max);
+        if (!hi)
+            request_new(step.requests, groups, s.ratio_hi, s.bracket_seeds, s.t_max);
+        step.reason = "the first bracket: " + fmt(s.ratio_lo) + " and " + fmt(s.ratio_hi);
+        return step;
+    }
+    if (groups.empty()) {
+        step.phase = CampaignPhase::done;
+        step.reason = "no runs and no budget";
+        return step;
+    }
+    // a: the largest ratio where most runs arrested with every ratio above it (up to b) not;
+    // b: the smallest ratio above a where most did not.
+    double a = -1, b = -1;
+    for (const Group& g : groups)
+        if (g.fraction() >= 0.5)
+            a = g.ratio;
+    for (const Group& g : groups)
+        if (g.ratio > a && g.fraction() < 0.5) {
+            b = g.ratio;
+            break;
+        }
+    step.bracket_lo = a;
+    step.bracket_hi = b;
+    if (!budget_spent) {
+        if (a < 0) {
+            request_new(step.requests, groups, groups.front().ratio / 2, s.bracket_seeds, s.t_max);
+            step.reason = "no arrests at the lowest ratio " + fmt(groups.front().ratio) + ": halving it";
+            return step;
+        }
+        if (b < 0) {
+            request_new(step.requests, groups, groups.back().ratio * 1.5, s.bracket_seeds, s.t_max);
+            step.reason = "most runs arrested at the highest ratio " + fmt(groups.back().ratio) +
+                          ": raising it by half";
+            return step;
+        }
+        if (b - a > s.bracket_width) {
+            request_new(step.requests, groups, 0.5 * (a + b), s.bracket_seeds, s.t_max);
+            step.reason = "bisecting the bracket [" + fmt(a) + ", " + fmt(b) + "]";
+            return step;
+        }
+    }
+    if (a < 0 || b < 0) {
+        step.phase = CampaignPhase::done;
+        step.reason = "budget spent before mu_c was bracketed";
+        return step;
+    }
+
+    // 2. Design: the fit ratios below a.
+    step.phase = CampaignPhase::design;
+    if (!budget_spent) {
+        for (double f : s.design) {
+            const double ratio = f == 1.0 ? a : std::round(f * a * 1e4) / 1e4;
+            const Group* g = find_group(groups, ratio);
+            const int have = g ? static_cast<int>(g->runs.size()) : 0;
+            if (have < s.design_seeds)
+                request_new(step.requests, groups, ratio, s.design_seeds - have, s.t_max);
+        }
+        if (!step.requests.empty()) {
+            step.reason = "bracket [" + fmt(a) + ", " + fmt(b) + "]: the fit ratios below it";
+            return step;
+        }
+    }
+
+    // 3. Refine.
+    step.phase = CampaignPhase::refine;
+    std::vector<FittedPoint> fitted = fit_points(groups, a, s.confidence);
+    // Leave out points whose mean falls past the peak (the model rises to mu_c).
+    {
+        std::vector<double> mu, mean;
+        for (const auto& p : fitted) {
+            mu.push_back(p.point.mu);
+            mean.push_back(p.point.mean);
+        }
+        DivergenceScreenOptions options;
+        options.min_arrested_fraction = 0;
+        const DivergenceScreen screen = screen_past_divergence(mu, mean, {}, options);
+        std::vector<FittedPoint> kept;
+        for (std::size_t k : screen.kept)
+            kept.push_back(fitted[k]);
+        fitted.swap(kept);
+    }
+    for (const auto& p : fitted)
+        step.points.push_back(p.point);
+    const double zq = [&] {
+        // the two-sided normal quantile of `confidence`, by bisection on the CDF
+        double l = 0, h = 10;
+        for (int k = 0; k < 200; ++k) {
+            const double m = 0.5 * (l + h);
+            (2 * normal_cdf(m) - 1 < s.confidence ? l : h) = m;
+        }
+        return 0.5 * (l + h);
+    }();
+    if (step.points.size() >= 5) {
+        step.fit = fit_of(step.points, s.confidence);
+        if (step.fit.ok() && step.fit.std_errors_defined) {
+            double se = step.fit.se_mu_c;
+            if (s.inflate_by_chi2)
+                se *= std::sqrt(std::max(1.0, step.fit.reduced_chi2));
+            step.half_width = zq * se;
+        }
+    }
+    if (step.half_width >= 0 && step.half_width <= s.target_half_width) {
+        step.phase = CampaignPhase::done;
+        step.reason = "mu_c = " + fmt(step.fit.mu_c) + " +- " + fmt(step.half_width) +
+                      " is within the target half-width " + fmt(s.target_half_width);
+        return step;
+    }
+    if (budget_spent) {
+        step.phase = CampaignPhase::done;
+        step.reason = "budget of " + std::to_string(s.max_runs) + " runs spent" +
+                      (step.half_width >= 0 ? ": mu_c = " + fmt(step.fit.mu_c) + " +- " + fmt(step.half_width)
+                                            : ": mu_c not determined");
+        return step;
+    }
+    // Censored runs that will probably arrest soon are extended, not replaced.
+    for (const auto& p : fitted)
+        for (const CampaignRun* r : p.group->runs) {
+            if (r->arrested)
+                continue;
+            const double until = s.extend_factor * r->t_max;
+            const double z0 = (std::log(r->t) - p.law.m) / p.law.s;
+            const double z1 = (std::log(until) - p.law.m) / p.law.s;
+            const double survive = 1 - normal_cdf(z0);
+            const double chance = survive > 0 ? (normal_cdf(z1) - normal_cdf(z0)) / survive : 0;
+            if (chance >= s.extend_probability)
+                step.requests.push_back(RunRequest{r->ratio, r->seed, until, true});
+        }
+    if (!step.requests.empty()) {
+        step.reason = "extending " + std::to_string(step.requests.size()) +
+                      " censored runs likely to arrest (log-normal chance >= " +
+                      fmt(s.extend_probability) + ")";
+        return step;
+    }
+    if (step.half_width < 0) {
+        // No usable fit yet: more seeds nearest mu_c, where the divergence shows.
+        const std::size_t n = step.points.size();
+        for (std::size_t k = n >= 2 ? n - 2 : 0; k < n; ++k)
+            request_new(step.requests, groups, step.points[k].ratio, s.seeds_per_step, s.t_max);
+        if (step.requests.empty())
+            request_new(step.requests, groups, a, s.seeds_per_step, s.t_max);
+        step.reason = "the fit does not determine mu_c yet (" + std::to_string(n) +
+                      " points): more seeds at the top ratios";
+        return step;
+    }
+    // Where new seeds shrink the interval of mu_c most: each point's mean moved by one error
+    // (on the log scale), refitted; the shift of mu_c squared is that point's share of the
+    // variance, of which n / (n + added) remains after adding seeds.
+    double best_gain = -1;
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < step.points.size(); ++k) {
+        std::vector<CampaignPoint> moved = step.points;
+        const double sigma = (std::log(moved[k].hi) - std::log(moved[k].lo)) / (2 * zq);
+        const double factor = std::exp(sigma);
+        moved[k].mean *= factor;
+        moved[k].lo *= factor;
+        moved[k].hi *= factor;
+        const DivergenceFit f = fit_of(moved, s.confidence);
+        if (!f.ok())
+            continue;
+        const double shift = f.mu_c - step.fit.mu_c;
+        const double n = static_cast<double>(step.points[k].runs);
+        const double gain = shift * shift * s.seeds_per_step / (n + s.seeds_per_step);
+        if (gain > best_gain) {
+            best_gain = gain;
+            best = k;
+        }
+    }
+    request_new(step.requests, groups, step.points[best].ratio, s.seeds_per_step, s.t_max);
+    step.reason = "mu_c = " + fmt(step.fit.mu_c) + " +- " + fmt(step.half_width) + ": " +
+                  std::to_string(s.seeds_per_step) + " seeds at ratio " +
+                  fmt(step.points[best].ratio) + ", where they shrink the interval most";
+    return step;
+}
+
+} // namespace flowarrest::analysis

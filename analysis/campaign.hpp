@@ -1,0 +1,80 @@
+#pragma once
+// campaign: where to run next so that mu_c is located with few runs (issue 14). A pure
+// function of the runs so far at one friction; a driver runs what it proposes and calls it
+// again (repro/campaign.sh). Three phases:
+//  1. bracket: bisection on "did most runs arrest by t_max" between two ratios, a few seeds
+//     per ratio, until the bracket [a, b] (a arrests, b does not) is narrower than a width;
+//  2. design: the fit ratios below a (fractions of a, a itself included), a few seeds each;
+//  3. refine: fit t_mean - t0 = A (mu_c - mu)^-alpha to the censored log-normal means and add
+//     seeds where they shrink the interval of mu_c most (each point's mean moved by its error,
+//     refitted: the shift of mu_c squared, times the share of variance new seeds remove), or
+//     extend censored runs the log-normal says will probably arrest soon, until the interval's
+//     half-width is below the target or the budget is spent.
+#include "analysis/divergence_fit.hpp"
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace flowarrest::analysis {
+
+struct CampaignRun {
+    double ratio = 0;       // applied tau_a / p_a: what the campaign chooses
+    std::uint64_t seed = 0; // the run's seed
+    bool arrested = false;
+    double t = 0;     // t_c, or the time reached when censored
+    double t_max = 0; // the run's end time
+    double mu = 0;    // measured stress ratio (the fit's abscissa: mean over a group's arrests)
+};
+
+struct CampaignSettings {
+    double ratio_lo = 0.05, ratio_hi = 0.6; // the first bracket
+    int bracket_seeds = 4;
+    double bracket_width = 0.02;
+    std::vector<double> design = {0.4, 0.65, 0.8, 0.9, 0.96, 1.0}; // fractions of a
+    int design_seeds = 8;
+    int seeds_per_step = 4;
+    double target_half_width = 0.03;
+    double confidence = 0.95;
+    // The interval of mu_c: z se, with se inflated by sqrt(chi^2/dof) when that exceeds 1
+    // (the PDG scale factor: the points scatter more than their intervals say). Measured on
+    // the synthetic law of the tests: 86 of 100 intervals covered the truth without, 92 with.
+    bool inflate_by_chi2 = true;
+    long max_runs = 400;           // budget, in runs started (extensions not counted)
+    double extend_factor = 3.0;    // a censored run is extended to this multiple of its t_max...
+    double extend_probability = 0.5; // ...when the log-normal gives it this chance to arrest by then
+    double t_max = 2e4;            // of new runs
+    std::vector<std::string> validate() const;
+};
+
+struct RunRequest {
+    double ratio = 0;
+    std::uint64_t seed = 0;
+    double t_max = 0;
+    bool extend = false; // continue the existing run (ratio, seed) to t_max
+};
+
+enum class CampaignPhase { bracket, design, refine, done };
+const char* to_string(CampaignPhase p);
+
+struct CampaignPoint {
+    double ratio = 0, mu = 0, mean = 0, lo = 0, hi = 0; // censored log-normal mean, interval
+    long runs = 0, arrested = 0;
+};
+
+struct CampaignStep {
+    CampaignPhase phase = CampaignPhase::bracket;
+    std::vector<RunRequest> requests; // empty when done
+    double bracket_lo = 0, bracket_hi = 0;
+    std::vector<CampaignPoint> points; // the fit's points (refine, done)
+    DivergenceFit fit;                 // when fitted
+    double half_width = -1;            // of mu_c at `confidence`; -1 when not fitted
+    std::string reason;                // one sentence: what is proposed and why, or why done
+};
+
+// runs: every run so far at one friction (any order). Seeds of new runs continue after the
+// largest seed used at that ratio.
+CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const CampaignSettings& settings);
+
+} // namespace flowarrest::analysis
