@@ -141,6 +141,51 @@ DivergenceFit fit_of(const std::vector<CampaignPoint>& pts, double confidence) {
     return fit_divergence(mu, mean, lo, hi, options);
 }
 
+double normal_quantile(double confidence) {
+    // the two-sided normal quantile, by bisection on the CDF
+    double l = 0, h = 10;
+    for (int k = 0; k < 200; ++k) {
+        const double m = 0.5 * (l + h);
+        (2 * normal_cdf(m) - 1 < confidence ? l : h) = m;
+    }
+    return 0.5 * (l + h);
+}
+
+// The fitted points up to `up_to`, those whose mean falls past the peak left out (the model
+// rises to mu_c).
+std::vector<FittedPoint> screened_points(const std::vector<Group>& groups, double up_to,
+                                         double confidence) {
+    std::vector<FittedPoint> fitted = fit_points(groups, up_to, confidence);
+    std::vector<double> mu, mean;
+    for (const auto& p : fitted) {
+        mu.push_back(p.point.mu);
+        mean.push_back(p.point.mean);
+    }
+    DivergenceScreenOptions options;
+    options.min_arrested_fraction = 0;
+    const DivergenceScreen screen = screen_past_divergence(mu, mean, {}, options);
+    std::vector<FittedPoint> kept;
+    for (std::size_t k : screen.kept)
+        kept.push_back(fitted[k]);
+    return kept;
+}
+
+MuCEstimate estimate_from(const std::vector<FittedPoint>& fitted, const CampaignSettings& s) {
+    MuCEstimate e;
+    for (const auto& p : fitted)
+        e.points.push_back(p.point);
+    if (e.points.size() >= 5) {
+        e.fit = fit_of(e.points, s.confidence);
+        if (e.fit.ok() && e.fit.std_errors_defined) {
+            double se = e.fit.se_mu_c;
+            if (s.inflate_by_chi2)
+                se *= std::sqrt(std::max(1.0, e.fit.reduced_chi2));
+            e.half_width = normal_quantile(s.confidence) * se;
+        }
+    }
+    return e;
+}
+
 std::string fmt(double v) {
     std::ostringstream s;
     s.precision(4);
@@ -149,6 +194,12 @@ std::string fmt(double v) {
 }
 
 } // namespace
+
+MuCEstimate estimate_mu_c(std::span<const CampaignRun> runs, double up_to,
+                          const CampaignSettings& settings) {
+    const std::vector<Group> groups = group_by_ratio(runs);
+    return estimate_from(screened_points(groups, up_to, settings.confidence), settings);
+}
 
 CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const CampaignSettings& s) {
     CampaignStep step;
@@ -227,42 +278,12 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
 
     // 3. Refine.
     step.phase = CampaignPhase::refine;
-    std::vector<FittedPoint> fitted = fit_points(groups, a, s.confidence);
-    // Leave out points whose mean falls past the peak (the model rises to mu_c).
-    {
-        std::vector<double> mu, mean;
-        for (const auto& p : fitted) {
-            mu.push_back(p.point.mu);
-            mean.push_back(p.point.mean);
-        }
-        DivergenceScreenOptions options;
-        options.min_arrested_fraction = 0;
-        const DivergenceScreen screen = screen_past_divergence(mu, mean, {}, options);
-        std::vector<FittedPoint> kept;
-        for (std::size_t k : screen.kept)
-            kept.push_back(fitted[k]);
-        fitted.swap(kept);
-    }
-    for (const auto& p : fitted)
-        step.points.push_back(p.point);
-    const double zq = [&] {
-        // the two-sided normal quantile of `confidence`, by bisection on the CDF
-        double l = 0, h = 10;
-        for (int k = 0; k < 200; ++k) {
-            const double m = 0.5 * (l + h);
-            (2 * normal_cdf(m) - 1 < s.confidence ? l : h) = m;
-        }
-        return 0.5 * (l + h);
-    }();
-    if (step.points.size() >= 5) {
-        step.fit = fit_of(step.points, s.confidence);
-        if (step.fit.ok() && step.fit.std_errors_defined) {
-            double se = step.fit.se_mu_c;
-            if (s.inflate_by_chi2)
-                se *= std::sqrt(std::max(1.0, step.fit.reduced_chi2));
-            step.half_width = zq * se;
-        }
-    }
+    const std::vector<FittedPoint> fitted = screened_points(groups, a, s.confidence);
+    const MuCEstimate estimate = estimate_from(fitted, s);
+    step.points = estimate.points;
+    step.fit = estimate.fit;
+    step.half_width = estimate.half_width;
+    const double zq = normal_quantile(s.confidence);
     if (step.half_width >= 0 && step.half_width <= s.target_half_width) {
         step.phase = CampaignPhase::done;
         step.reason = "mu_c = " + fmt(step.fit.mu_c) + " +- " + fmt(step.half_width) +

@@ -73,6 +73,17 @@ struct CampaignStep {
     std::string reason;                // one sentence: what is proposed and why, or why done
 };
 
+// mu_c from runs at one friction, as the refine phase estimates it: the censored log-normal
+// mean of every ratio <= up_to with an arrest, points past the peak left out, the power law
+// fitted with the means' intervals as weights, half_width = z se (inflated as set).
+struct MuCEstimate {
+    std::vector<CampaignPoint> points;
+    DivergenceFit fit;
+    double half_width = -1; // -1 when not fitted (fewer than 5 points, or the fit failed)
+};
+MuCEstimate estimate_mu_c(std::span<const CampaignRun> runs, double up_to,
+                          const CampaignSettings& settings);
+
 // runs: every run so far at one friction (any order). Seeds of new runs continue after the
 // largest seed used at that ratio.
 CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const CampaignSettings& settings);

@@ -10,6 +10,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <fstream>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -26,6 +27,8 @@ Subcommands (one sample of arrest times; FILE is numbers one per line, TSV or CS
   compare     log-normal against exponential, power law and stretched exponential (Vuong)
   survival    Kaplan-Meier survival function C(t_c) with a Greenwood band
   bootstrap   mean t_c and Delta = std/mean with percentile and BCa intervals
+  campaign    the adaptive campaign's next round from simulate's records at --mu-s: the runs
+              to start or extend (repro/campaign.sh runs them; docs/campaign.md)
   ks          two samples (FILE_A FILE_B): exact two-sample Kolmogorov-Smirnov D and p of
               their arrest times (censored runs left out and counted)
 Subcommands over tables:
@@ -69,7 +72,7 @@ int body(int argc, char** argv) {
         return cli::kExitOk;
     }
     const std::set<std::string> known{"lognormal", "compare",  "survival",
-                                      "bootstrap", "ensemble", "powerlaw", "ks"};
+                                      "bootstrap", "ensemble", "powerlaw", "ks", "campaign"};
     if (!known.count(command))
         throw cli::UsageError("unknown subcommand '" + command + "'");
 
@@ -113,18 +116,35 @@ int body(int argc, char** argv) {
         "runs-column", po::value<std::string>()->default_value("n"), "runs per point")(
         "arrested-count-column", po::value<std::string>()->default_value("n_arrested"),
         "arrested runs per point");
+    po::options_description plan("campaign");
+    const analysis::CampaignSettings d;
+    plan.add_options()("mu-s", po::value<double>(), "friction of the records to plan for")(
+        "ratio-lo", po::value<double>()->default_value(d.ratio_lo), "first bracket, low end")(
+        "ratio-hi", po::value<double>()->default_value(d.ratio_hi), "first bracket, high end")(
+        "bracket-seeds", po::value<int>()->default_value(d.bracket_seeds), "seeds per bracket ratio")(
+        "bracket-width", po::value<double>()->default_value(d.bracket_width),
+        "bisect until the bracket is this narrow")(
+        "design-seeds", po::value<int>()->default_value(d.design_seeds), "seeds per fit ratio")(
+        "seeds-per-step", po::value<int>()->default_value(d.seeds_per_step),
+        "seeds added per refinement")(
+        "target-half-width", po::value<double>()->default_value(d.target_half_width),
+        "stop when mu_c's interval is this narrow")(
+        "max-runs", po::value<long>()->default_value(d.max_runs), "budget in runs")(
+        "run-t-max", po::value<double>()->default_value(d.t_max), "t_max of new runs")(
+        "extend-factor", po::value<double>()->default_value(d.extend_factor),
+        "extend censored runs to this multiple of their t_max");
     po::options_description hidden;
     hidden.add_options()("files", po::value<std::vector<std::string>>(), "input files");
     po::positional_options_description positional;
     positional.add("files", -1);
     po::options_description all;
-    all.add(common).add(sample).add(fit).add(hidden);
+    all.add(common).add(sample).add(fit).add(plan).add(hidden);
     po::variables_map vm;
     po::store(po::command_line_parser(argc - 1, argv + 1).options(all).positional(positional).run(),
               vm);
     po::notify(vm);
     if (vm.count("help")) {
-        std::cout << kUsage << "\n" << common << "\n" << sample << "\n" << fit;
+        std::cout << kUsage << "\n" << common << "\n" << sample << "\n" << fit << "\n" << plan;
         return cli::kExitOk;
     }
     std::vector<std::string> files = vm.count("files") ? vm["files"].as<std::vector<std::string>>()
@@ -133,9 +153,12 @@ int body(int argc, char** argv) {
     if (!(confidence > 0.0 && confidence < 1.0))
         throw ConfigError("--confidence must be in (0, 1) (got " + std::to_string(confidence) +
                           ")");
+    if (command == "campaign" && files.size() != 1)
+        throw cli::UsageError("campaign reads one file of records (got " +
+                              std::to_string(files.size()) + ")");
     if (command == "ks" && files.size() != 2)
         throw cli::UsageError("ks reads two files (got " + std::to_string(files.size()) + ")");
-    if (command != "ensemble" && command != "ks" && files.size() != 1)
+    if (command != "ensemble" && command != "ks" && command != "campaign" && files.size() != 1)
         throw cli::UsageError(command + " reads one file (got " + std::to_string(files.size()) +
                               ")");
 
@@ -149,7 +172,44 @@ int body(int argc, char** argv) {
     if (boot.resamples < 2)
         throw ConfigError("--resamples must be >= 2 (got " + std::to_string(boot.resamples) + ")");
 
-    if (command == "ensemble") {
+    if (command == "campaign") {
+        if (!vm.count("mu-s"))
+            throw cli::UsageError("campaign needs --mu-s");
+        analysis::CampaignSettings s;
+        s.ratio_lo = vm["ratio-lo"].as<double>();
+        s.ratio_hi = vm["ratio-hi"].as<double>();
+        s.bracket_seeds = vm["bracket-seeds"].as<int>();
+        s.bracket_width = vm["bracket-width"].as<double>();
+        s.design_seeds = vm["design-seeds"].as<int>();
+        s.seeds_per_step = vm["seeds-per-step"].as<int>();
+        s.target_half_width = vm["target-half-width"].as<double>();
+        s.max_runs = vm["max-runs"].as<long>();
+        s.t_max = vm["run-t-max"].as<double>();
+        s.extend_factor = vm["extend-factor"].as<double>();
+        s.confidence = confidence;
+        const auto problems = s.validate();
+        if (!problems.empty())
+            throw ConfigError("campaign: " + problems.front());
+        std::string log;
+        // A campaign starts from a records file with a header and no rows yet.
+        analysis::Table records;
+        records.source = files[0];
+        {
+            std::ifstream in(files[0]);
+            if (!in)
+                throw InputError(files[0] + ": cannot be read");
+            std::string line;
+            int data_lines = 0;
+            while (std::getline(in, line) && data_lines < 2)
+                if (!line.empty() && line[0] != '#')
+                    ++data_lines;
+            if (data_lines >= 2)
+                records = load_table(files[0]);
+        }
+        table = postprocess::campaign_command(records, vm["mu-s"].as<double>(), s, log);
+        std::fprintf(stderr, "postprocess: campaign: %s\n", log.c_str());
+        comment << " mu_s=" << cli::format_number(vm["mu-s"].as<double>());
+    } else if (command == "ensemble") {
         std::vector<analysis::Table> tables;
         for (const auto& f : files)
             tables.push_back(load_table(f));

@@ -129,6 +129,44 @@ OutputTable compare_command(const Sample& sample, double x_min) {
     return out;
 }
 
+OutputTable campaign_command(const analysis::Table& records, double mu_s,
+                             const analysis::CampaignSettings& settings, std::string& log) {
+    std::vector<analysis::CampaignRun> runs;
+    if (records.rows() > 0) {
+        const auto& friction = records.column("mu_s");
+        const auto& tau = records.column("tau_a");
+        const auto& p = records.column("p_a");
+        const auto& seed = records.column("seed");
+        const auto& arrested = records.column("arrested");
+        const auto& t_c = records.column("t_c");
+        const auto& t_max = records.column("t_max");
+        const auto& mu = records.column("mu");
+        for (std::size_t k = 0; k < records.rows(); ++k) {
+            if (friction[k] != mu_s)
+                continue;
+            if (!(p[k] > 0) || !(t_c[k] > 0) || !(seed[k] >= 0))
+                throw InputError(records.source + ": line " + std::to_string(records.lines[k]) +
+                                 ": p_a, t_c must be > 0 and the seed >= 0");
+            runs.push_back({tau[k] / p[k], static_cast<std::uint64_t>(seed[k]), arrested[k] != 0,
+                            t_c[k], t_max[k], mu[k]});
+        }
+    }
+    const analysis::CampaignStep step = analysis::plan_campaign_step(runs, settings);
+    std::ostringstream line;
+    line << "phase " << analysis::to_string(step.phase) << ", " << runs.size() << " runs";
+    if (step.bracket_lo > 0 && step.bracket_hi > 0)
+        line << ", bracket [" << step.bracket_lo << ", " << step.bracket_hi << "]";
+    if (step.half_width >= 0)
+        line << ", mu_c = " << step.fit.mu_c << " +- " << step.half_width;
+    line << ": " << step.reason;
+    log = line.str();
+    OutputTable out;
+    out.columns = {"ratio", "seed", "t_max", "extend"};
+    for (const auto& q : step.requests)
+        out.rows.push_back({q.ratio, static_cast<long>(q.seed), q.t_max, q.extend ? 1L : 0L});
+    return out;
+}
+
 OutputTable ks_command(const Sample& a, const Sample& b) {
     auto arrested_times = [](const Sample& s) {
         std::vector<double> t;

@@ -1,4 +1,5 @@
 #pragma once
+#include "analysis/campaign.hpp"
 // The subcommands of postprocess as functions from parsed inputs to an output table, so that
 // main stays a dispatcher. Each throws IoError for bad input (naming file and line) and
 // NumericalError when a fit fails on the data it was given.
@@ -34,6 +35,11 @@ Sample extract_sample(const analysis::Table& table, const SampleColumns& columns
 OutputTable lognormal_command(const Sample& sample);
 OutputTable compare_command(const Sample& sample, double x_min);
 OutputTable survival_command(const Sample& sample, const analysis::SurvivalOptions& options);
+// The adaptive campaign's next round (analysis::plan_campaign_step) from simulate's records
+// at friction mu_s: one row per run to start or extend (ratio, tau_a, seed, t_max, extend).
+// `log` receives one line: the phase, the bracket, mu_c with its half-width, and the reason.
+OutputTable campaign_command(const analysis::Table& records, double mu_s,
+                             const analysis::CampaignSettings& settings, std::string& log);
 // Two-sample KS of the arrest times of two samples (censored runs left out and counted).
 OutputTable ks_command(const Sample& a, const Sample& b);
 struct BootstrapSettings {

@@ -131,6 +131,15 @@ extend: $(RUNS)
 	    fi'
 	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) SCALE=$(SCALE) all
 
+# The adaptive campaign at one friction (repro/campaign.sh, docs/campaign.md): the same
+# records, ensemble and tables as the grid, under $(OUT)/adaptive/.
+ADAPTIVE_FRICTION ?= high
+ADAPTIVE_OPTIONS ?=
+P_A ?= 1e-4
+.PHONY: adaptive
+adaptive:
+	bash $(ROOT)/repro/campaign.sh $(OUT)/adaptive $(BIN) $(SCENE) $(N) $(MU_S_$(ADAPTIVE_FRICTION)) $(P_A) $(JOBS) '$(SIM_OPTIONS)' '--run-t-max $(T_MAX) $(ADAPTIVE_OPTIONS)'
+
 # The cluster back end (repro/slurm.sh; docs/reproduction.md, "On a cluster").
 slurm:
 	@bash $(ROOT)/repro/slurm.sh submit $(SCALE) $(OUT) $(BIN)

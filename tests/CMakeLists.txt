@@ -82,3 +82,9 @@ add_dependencies(corrupt_files_test simulate postprocess tabulate)
 gtest_discover_tests(corrupt_files_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 target_include_directories(corrupt_files_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(corrupt_files_test PRIVATE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
+
+# The adaptive campaign's driver (repro/campaign.sh) on a tiny budget.
+add_test(NAME CampaignDriver.PlansRunsLogsAndResumes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/campaign_driver_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE_DIR:simulate>)
+set_tests_properties(CampaignDriver.PlansRunsLogsAndResumes PROPERTIES TIMEOUT 600)

@@ -17,3 +17,6 @@ TAUS_low := 2e-6 5e-6 8e-6 1e-5
 TAUS_high := 1e-5 2e-5 2.5e-5 3e-5
 FIG2_FRICTION := high
 RESAMPLES := 2000
+# make adaptive: the campaign at mu_s = 1 with a small budget (a minute or two on 2 cores);
+# at N = 150 it checks the loop, not the physics.
+ADAPTIVE_OPTIONS := --bracket-seeds 2 --design-seeds 3 --seeds-per-step 2 --target-half-width 0.05 --max-runs 40

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -119,4 +120,47 @@ TEST(Campaign, IntervalCoversTheTruthAtItsNominalLevel) {
     EXPECT_GE(covered, static_cast<int>(std::ceil(0.9 * repeats)));
 }
 
+} // namespace
+
+namespace {
+// The grid protocol of repro/ (SCALE=laptop at mu_s = 1: eleven ratios 0.10-0.40, 12 seeds
+// and 24 at the five top ones) on the same synthetic law, with its seeds doubled until the same
+// estimate reaches the target half-width; cost = summed simulated time. Against the campaign,
+// median over 10 worlds (the goal is a fifth of the grid's cost on the real scene).
+TEST(Campaign, CostsLessThanTheGridOnTheSyntheticLaw) {
+    const SyntheticLaw law;
+    CampaignSettings s;
+    const std::vector<double> grid = {0.10, 0.15, 0.20, 0.25, 0.28, 0.30,
+                                      0.32, 0.34, 0.36, 0.38, 0.40};
+    std::vector<double> ratios;
+    for (std::uint64_t w = 0; w < 10; ++w) {
+        const Outcome c = run_campaign(law, 2000 + w, s);
+        ASSERT_GE(c.last.half_width, 0);
+        double grid_cost = 0, half = -1;
+        for (int factor = 1; factor <= 64 && !(half >= 0 && half <= s.target_half_width);
+             factor *= 2) {
+            std::vector<CampaignRun> runs;
+            grid_cost = 0;
+            for (double r : grid) {
+                const int seeds = (r >= 0.30 ? 24 : 12) * factor;
+                for (int k = 1; k <= seeds; ++k) {
+                    const double t_c = law.arrest_time(r, static_cast<std::uint64_t>(k), 2000 + w);
+                    const double t = std::min(t_c, s.t_max);
+                    runs.push_back({r, static_cast<std::uint64_t>(k), t_c <= s.t_max, t, s.t_max, r});
+                    grid_cost += t;
+                }
+            }
+            half = estimate_mu_c(runs, 1.0, s).half_width;
+        }
+        ratios.push_back(c.run_time / grid_cost);
+        std::printf("world %llu: campaign %ld runs, cost %.3g, mu_c %.4f +- %.4f; grid cost %.3g "
+                    "(half-width %.4f): ratio %.2f\n",
+                    static_cast<unsigned long long>(w), c.runs, c.run_time, c.last.fit.mu_c,
+                    c.last.half_width, grid_cost, half, c.run_time / grid_cost);
+    }
+    std::sort(ratios.begin(), ratios.end());
+    const double median = 0.5 * (ratios[4] + ratios[5]);
+    std::printf("median cost ratio campaign / grid: %.2f\n", median);
+    EXPECT_LT(median, 1.0);
+}
 } // namespace

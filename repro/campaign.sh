@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# The adaptive campaign (issue 14; docs/campaign.md): at one friction, asks
+# `postprocess campaign` for the next round from the records so far, runs it (new runs through
+# run_one.sh, extensions with simulate --resume), JOBS at a time, and repeats until the planner
+# says done. State = the run files under DIR/runs/<tau>/<seed>.*: an interrupted campaign
+# resumes where it stopped (finished runs are kept, an interrupted run resumes bit for bit).
+# Then the grid pipeline's tables from the same records: runs.tsv, ensemble.tsv, powerlaw.tsv,
+# powerlaw_lognormal.tsv, table.tsv, table_lognormal.tsv. DIR/campaign.log has one line per
+# round: what it ran, why, and mu_c with its interval.
+# Usage: bash repro/campaign.sh DIR BIN SCENE N MU_S P_A JOBS "SIM_OPTIONS" "CAMPAIGN_OPTIONS"
+set -euo pipefail
+dir=$1 bin=$2 scene=$3 n=$4 mu_s=$5 p_a=$6 jobs=$7 sim_options=$8 campaign_options=$9
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+mkdir -p "$dir/runs"
+stamp="$dir/parameters"
+params="scene=$scene n=$n mu_s=$mu_s p_a=$p_a options=$sim_options campaign=$campaign_options"
+if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$params" ]; then
+    [ -z "$(ls -A "$dir/runs")" ] || {
+        echo "campaign.sh: $dir holds runs made with other parameters ($stamp); remove it first" >&2
+        exit 2
+    }
+    echo "$params" > "$stamp"
+fi
+log="$dir/campaign.log"
+collect() { # every finished record, with the header
+    "$bin/simulate" --record-columns > "$dir/runs.tsv.tmp"
+    find "$dir/runs" -name '[0-9]*.tsv' ! -name '*.series.tsv' -print0 | sort -z |
+        xargs -0 -r cat >> "$dir/runs.tsv.tmp"
+    mv "$dir/runs.tsv.tmp" "$dir/runs.tsv"
+}
+round=0
+while :; do
+    collect
+    # shellcheck disable=SC2086
+    "$bin/postprocess" campaign --mu-s "$mu_s" $campaign_options --out "$dir/plan.tsv" \
+        "$dir/runs.tsv" 2> "$dir/plan.err" || { cat "$dir/plan.err" >&2; exit 1; }
+    round=$((round + 1))
+    planned=$(awk 'NR > 2' "$dir/plan.tsv" | wc -l)
+    echo "round $round: $(sed 's/^postprocess: campaign: //' "$dir/plan.err"); running $planned" | tee -a "$log" >&2
+    [ "$planned" -gt 0 ] || break
+    awk -v p="$p_a" 'NR > 2 { printf "%.10g %s %s %s\n", $1 * p, $2, $3, $4 }' "$dir/plan.tsv" |
+        while read -r tau seed t_max extend; do
+            base="$dir/runs/$tau/$seed"
+            if [ "$extend" = 1 ]; then
+                echo "$bin/simulate --resume $base.h5 --t-max $t_max --timeseries $base.series.tsv > $base.tsv.tmp && mv $base.tsv.tmp $base.tsv"
+            else
+                echo "bash $root/repro/run_one.sh $base.tsv $stamp $scene $bin -- --scene $scene --n $n --mu-s $mu_s --p $p_a --tau $tau --seed $seed --t-max $t_max $sim_options"
+            fi
+        done > "$dir/round.sh"
+    before=$(find "$dir/runs" -name '[0-9]*.tsv' ! -name '*.series.tsv' -newer "$dir/plan.tsv" | wc -l)
+    while IFS= read -r command; do
+        while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
+        bash -c "$command" &
+    done < "$dir/round.sh"
+    wait || true
+    done_now=$(find "$dir/runs" -name '[0-9]*.tsv' ! -name '*.series.tsv' -newer "$dir/plan.tsv" | wc -l)
+    # A round whose runs all failed would be proposed again: stop and name the failures.
+    if [ "$((done_now - before))" -eq 0 ]; then
+        echo "campaign.sh: no run of round $round finished (exit codes in $dir/runs/*/*.tsv.exit)" >&2
+        exit 1
+    fi
+done
+# The grid pipeline's tables from the campaign's records.
+"$bin/postprocess" ensemble --resamples 20000 --out "$dir/ensemble.tsv" "$dir/runs.tsv"
+"$bin/postprocess" powerlaw --out "$dir/powerlaw.tsv" "$dir/ensemble.tsv" || true
+"$bin/postprocess" powerlaw --tbar-column ln_mean --lo-column ln_mean_lo --hi-column ln_mean_hi \
+    --min-arrested-fraction 0 --out "$dir/powerlaw_lognormal.tsv" "$dir/ensemble.tsv" || true
+for v in "" _lognormal; do
+    [ -s "$dir/powerlaw$v.tsv" ] && "$bin/tabulate" --out "$dir/table$v.tsv" "$dir/ensemble.tsv" "$dir/powerlaw$v.tsv"
+done
+[ -s "$dir/table.tsv" ] || [ -s "$dir/table_lognormal.tsv" ] ||
+    { echo "campaign.sh: no table could be made (see $log)" >&2; exit 1; }
+echo "campaign.sh: done after $round rounds; $(awk 'NR > 1' "$dir/runs.tsv" | wc -l) runs; tables in $dir" >&2
