@@ -47,7 +47,7 @@ target_compile_options(flowarrest_optimise INTERFACE
     $<$<CONFIG:Release>:-O3>
     $<$<AND:$<CONFIG:Release>,$<BOOL:${FLOWARREST_NATIVE}>>:-march=native>)
 
-configure_file(sim/version.hpp.in ${CMAKE_BINARY_DIR}/generated/sim/version.hpp @ONLY)
+configure_file(common/version.hpp.in ${CMAKE_BINARY_DIR}/generated/common/version.hpp @ONLY)
 
 add_subdirectory(sim)
 add_subdirectory(analysis)

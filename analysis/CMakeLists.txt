@@ -7,7 +7,6 @@ add_library(flowarrest_analysis SHARED
     model_comparison.cpp
     two_sample.cpp
     campaign.cpp
-    table_io.cpp
     gsl_support.cpp
 )
 add_library(flowarrest::analysis ALIAS flowarrest_analysis)

@@ -1,6 +1,6 @@
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 
-add_library(flowarrest_cli STATIC cli.cpp output_table.cpp)
+add_library(flowarrest_cli STATIC cli.cpp output_table.cpp table_io.cpp)
 target_include_directories(flowarrest_cli PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
     $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)

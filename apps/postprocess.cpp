@@ -6,7 +6,7 @@
 #include "apps/cli.hpp"
 #include "apps/postprocess_commands.hpp"
 #include "sim/trajectory_io.hpp"
-#include "sim/version.hpp"
+#include "common/version.hpp"
 
 #include <boost/program_options.hpp>
 
@@ -43,11 +43,11 @@ malformed or holds a bad value), 1 failed fit or failed write.
 )";
 
 // A text table, or simulate's HDF5 run file as a one-row table of its record.
-analysis::Table load_table(const std::string& path) {
+cli::Table load_table(const std::string& path) {
     if (path == "-" || !sim::is_hdf5_file(path))
-        return analysis::read_table_file(path);
+        return cli::read_table_file(path);
     const sim::RunRecord r = sim::read_run_record(path);
-    analysis::Table t;
+    cli::Table t;
     t.source = path;
     sim::visit_record_fields(r, [&](sim::RecordFieldName name, const auto& v) {
         t.columns.push_back(name.column);
@@ -192,7 +192,7 @@ int body(int argc, char** argv) {
             throw ConfigError("campaign: " + problems.front());
         std::string log;
         // A campaign starts from a records file with a header and no rows yet.
-        analysis::Table records;
+        cli::Table records;
         records.source = files[0];
         {
             std::ifstream in(files[0]);
@@ -210,7 +210,7 @@ int body(int argc, char** argv) {
         std::fprintf(stderr, "postprocess: campaign: %s\n", log.c_str());
         comment << " mu_s=" << cli::format_number(vm["mu-s"].as<double>());
     } else if (command == "ensemble") {
-        std::vector<analysis::Table> tables;
+        std::vector<cli::Table> tables;
         for (const auto& f : files)
             tables.push_back(load_table(f));
         table = postprocess::ensemble_command(tables, boot);

@@ -20,7 +20,7 @@ using analysis::FitStatus;
 
 namespace {
 
-std::string line_of(const analysis::Table& t, std::size_t row) {
+std::string line_of(const cli::Table& t, std::size_t row) {
     return t.source + ":" + std::to_string(t.lines[row]);
 }
 
@@ -30,7 +30,7 @@ Field number_or_undefined(bool defined, double v) {
 
 } // namespace
 
-Sample extract_sample(const analysis::Table& table, const SampleColumns& columns) {
+Sample extract_sample(const cli::Table& table, const SampleColumns& columns) {
     std::string time = columns.time;
     if (time.empty())
         time = table.find("t_c") >= 0 ? "t_c" : table.find("t") >= 0 ? "t" : table.columns[0];
@@ -60,7 +60,7 @@ Sample extract_sample(const analysis::Table& table, const SampleColumns& columns
             v = *columns.t_max;
             arrested = false;
         }
-        if (analysis::Table::missing(v))
+        if (cli::Table::missing(v))
             throw InputError(line_of(table, i) + ": column '" + time + "': missing value (NA)");
         if (!(v > 0.0))
             throw InputError(line_of(table, i) + ": column '" + time +
@@ -129,7 +129,7 @@ OutputTable compare_command(const Sample& sample, double x_min) {
     return out;
 }
 
-OutputTable campaign_command(const analysis::Table& records, double mu_s,
+OutputTable campaign_command(const cli::Table& records, double mu_s,
                              const analysis::CampaignSettings& settings, std::string& log) {
     std::vector<analysis::CampaignRun> runs;
     if (records.rows() > 0) {
@@ -226,7 +226,7 @@ OutputTable bootstrap_command(const Sample& sample, const BootstrapSettings& set
     return out;
 }
 
-OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
+OutputTable ensemble_command(const std::vector<cli::Table>& tables,
                              const BootstrapSettings& settings) {
     struct Group {
         std::vector<double> t, mu, phi_arrested;
@@ -318,7 +318,7 @@ OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
     return out;
 }
 
-OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns& columns,
+OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& columns,
                              const analysis::DivergenceOptions& options,
                              const PowerlawScreen& screen) {
     const auto& mu = table.column(columns.mu);
@@ -330,10 +330,10 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
     // Their number is reported on stderr (stdout carries data only).
     std::map<double, std::vector<std::size_t>> groups;
     for (std::size_t i = 0; i < table.rows(); ++i) {
-        bool missing = analysis::Table::missing(mu[i]) || analysis::Table::missing(tbar[i]);
+        bool missing = cli::Table::missing(mu[i]) || cli::Table::missing(tbar[i]);
         if (intervals)
-            missing = missing || analysis::Table::missing(table.column(columns.lo)[i]) ||
-                      analysis::Table::missing(table.column(columns.hi)[i]);
+            missing = missing || cli::Table::missing(table.column(columns.lo)[i]) ||
+                      cli::Table::missing(table.column(columns.hi)[i]);
         if (!missing)
             groups[grouped ? table.column(columns.group)[i] : 0.0].push_back(i);
     }
@@ -371,7 +371,7 @@ OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns
                 if (counts) {
                     const double runs = table.column(columns.runs)[i];
                     const double arrested = table.column(columns.arrested)[i];
-                    fraction.push_back(runs > 0 && !analysis::Table::missing(arrested)
+                    fraction.push_back(runs > 0 && !cli::Table::missing(arrested)
                                            ? arrested / runs
                                            : 0.0);
                 }

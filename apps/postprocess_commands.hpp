@@ -5,7 +5,7 @@
 // NumericalError when a fit fails on the data it was given.
 #include "analysis/divergence_fit.hpp"
 #include "analysis/survival.hpp"
-#include "analysis/table_io.hpp"
+#include "apps/table_io.hpp"
 #include "apps/output_table.hpp"
 
 #include <cstdint>
@@ -30,7 +30,7 @@ struct Sample {
     std::vector<double> t;
     std::vector<std::uint8_t> arrested;
 };
-Sample extract_sample(const analysis::Table& table, const SampleColumns& columns);
+Sample extract_sample(const cli::Table& table, const SampleColumns& columns);
 
 OutputTable lognormal_command(const Sample& sample);
 OutputTable compare_command(const Sample& sample, double x_min);
@@ -38,7 +38,7 @@ OutputTable survival_command(const Sample& sample, const analysis::SurvivalOptio
 // The adaptive campaign's next round (analysis::plan_campaign_step) from simulate's records
 // at friction mu_s: one row per run to start or extend (ratio, tau_a, seed, t_max, extend).
 // `log` receives one line: the phase, the bracket, mu_c with its half-width, and the reason.
-OutputTable campaign_command(const analysis::Table& records, double mu_s,
+OutputTable campaign_command(const cli::Table& records, double mu_s,
                              const analysis::CampaignSettings& settings, std::string& log);
 // Two-sample KS of the arrest times of two samples (censored runs left out and counted).
 OutputTable ks_command(const Sample& a, const Sample& b);
@@ -49,7 +49,7 @@ struct BootstrapSettings {
 };
 OutputTable bootstrap_command(const Sample& sample, const BootstrapSettings& settings);
 // simulate's records grouped by (mu_s, tau_a).
-OutputTable ensemble_command(const std::vector<analysis::Table>& tables,
+OutputTable ensemble_command(const std::vector<cli::Table>& tables,
                              const BootstrapSettings& settings);
 struct PowerlawColumns {
     std::string mu = "mu", tbar = "tbar", lo = "tbar_lo", hi = "tbar_hi", group = "mu_s";
@@ -64,7 +64,7 @@ struct PowerlawScreen {
 };
 // Points past the divergence are left out of each group's fit, with one line per point on
 // stderr, and listed in the column 'excluded'.
-OutputTable powerlaw_command(const analysis::Table& table, const PowerlawColumns& columns,
+OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& columns,
                              const analysis::DivergenceOptions& options,
                              const PowerlawScreen& screen = {});
 

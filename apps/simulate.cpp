@@ -8,7 +8,7 @@
 #include "sim/arrest_run.hpp"
 #include "sim/run_record.hpp"
 #include "sim/trajectory_io.hpp"
-#include "sim/version.hpp"
+#include "common/version.hpp"
 #include "sim/xyz_dump.hpp"
 
 #include <boost/program_options.hpp>

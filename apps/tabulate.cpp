@@ -3,10 +3,10 @@
 //   tabulate [--format tsv|markdown|latex] FILE...
 #include "common/errors.hpp"
 
-#include "analysis/table_io.hpp"
+#include "apps/table_io.hpp"
 #include "apps/cli.hpp"
 #include "apps/output_table.hpp"
-#include "sim/version.hpp"
+#include "common/version.hpp"
 
 #include <boost/program_options.hpp>
 
@@ -29,7 +29,7 @@ struct FrictionRow {
     std::vector<std::array<double, 4>> groups;
 };
 
-bool is_undefined(double v) { return analysis::Table::missing(v); }
+bool is_undefined(double v) { return cli::Table::missing(v); }
 
 int body(int argc, char** argv) {
     po::options_description options("Options");
@@ -66,7 +66,7 @@ int body(int argc, char** argv) {
 
     std::map<double, FrictionRow> rows;
     for (const auto& path : files) {
-        const analysis::Table t = analysis::read_table_file(path);
+        const cli::Table t = cli::read_table_file(path);
         if (t.find("mu_c") >= 0) { // powerlaw output
             const auto& mu_s = t.column("mu_s");
             for (std::size_t i = 0; i < t.rows(); ++i) {

@@ -18,7 +18,7 @@ mkdir -p "$out"
 flags=(-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
     -I"$root" -I"${FLOWARREST_BUILD_DIR:-$root/build}/generated" -I/usr/include/eigen3
     -I/usr/include/hdf5/serial -fopenmp)
-clang++ "${flags[@]}" "$root/fuzz/table_fuzz.cpp" "$root/analysis/table_io.cpp" -o "$out/table_fuzz"
+clang++ "${flags[@]}" "$root/fuzz/table_fuzz.cpp" "$root/apps/table_io.cpp" -o "$out/table_fuzz"
 mapfile -t sim_sources < <(ls "$root"/sim/*.cpp)
 clang++ "${flags[@]}" "$root/fuzz/runfile_fuzz.cpp" "${sim_sources[@]}" \
     -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5_cpp -lhdf5 -o "$out/runfile_fuzz"

@@ -1,6 +1,6 @@
 // libFuzzer target: the TSV/CSV/plain-number reader of postprocess and tabulate
-// (analysis/table_io). Any input must give a table or an InputError/IoError, nothing else.
-#include "analysis/table_io.hpp"
+// (apps/table_io). Any input must give a table or an InputError/IoError, nothing else.
+#include "apps/table_io.hpp"
 #include "common/errors.hpp"
 
 #include <cstddef>
@@ -11,7 +11,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
     try {
-        const auto t = flowarrest::analysis::read_table(in, "fuzz");
+        const auto t = flowarrest::cli::read_table(in, "fuzz");
         for (const auto& name : t.columns) {
             try {
                 volatile double sum = 0;

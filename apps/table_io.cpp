@@ -1,4 +1,4 @@
-#include "analysis/table_io.hpp"
+#include "apps/table_io.hpp"
 
 #include "common/errors.hpp"
 
@@ -10,7 +10,7 @@
 #include <limits>
 #include <sstream>
 
-namespace flowarrest::analysis {
+namespace flowarrest::cli {
 
 namespace {
 
@@ -174,4 +174,4 @@ Table read_table_file(const std::string& path) {
     return read_table(in, path);
 }
 
-} // namespace flowarrest::analysis
+} // namespace flowarrest::cli

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace flowarrest::analysis {
+namespace flowarrest::cli {
 
 struct Table {
     std::string source;                      // file name, or "-" for stdin
@@ -35,4 +35,4 @@ Table read_table(std::istream& in, const std::string& source);
 // "-" reads stdin.
 Table read_table_file(const std::string& path);
 
-} // namespace flowarrest::analysis
+} // namespace flowarrest::cli
