@@ -105,7 +105,8 @@ int body(int argc, char** argv) {
                      "flow, with a warning), 2 bad input, 1 blown-up run or\n"
                      "I/O failure, 3 stopped by SIGINT/SIGTERM after writing a checkpoint.\n\n"
                   << options.general() << "\n"
-                  << options.model();
+                  << options.model() << "\n"
+                  << cli::presets_help();
         return cli::kExitOk;
     }
     if (options.has("record-columns")) {

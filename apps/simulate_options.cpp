@@ -5,6 +5,7 @@
 #include "common/errors.hpp"
 #include "sim/run_config_fields.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -21,7 +22,10 @@ namespace {
 po::options_description model_options(sim::RunConfig& c, std::uint64_t& seed) {
     po::options_description d("Options (units: d, m, tau0 = sqrt(m/k_n), stresses k_n/d)");
     auto& ct = c.sim.contact;
-    d.add_options()("n", po::value<long>(&c.n)->default_value(1000),
+    d.add_options()("preset", po::value<std::string>(),
+                    "fast, default or paper: a set of values for the options not given "
+                    "(below; a scene or an explicit option wins)")(
+        "n", po::value<long>(&c.n)->default_value(1000),
                     "particles (paper: 10000; 1000 here for a first try)")(
         "mu-s", po::value<double>(&ct.mu_s)->default_value(1.0),
         "Coulomb friction coefficient, >= 0")(
@@ -161,7 +165,60 @@ void SimulateOptions::add_scene_file(const std::string& path) {
     add_scene(in, "scene " + path);
 }
 
+const std::vector<Preset>& presets() {
+    static const std::vector<Preset> all = {
+        {"default", "the defaults above, unchanged", {}},
+        {"fast",
+         "the defaults with dt = 0.06: 2.9x fewer steps per run; phi, mu and the t_c "
+         "distribution of the laptop scene within a 24-seed group's statistical error "
+         "(docs/speed-accuracy.md)",
+         {{"dt", "0.06"}}},
+        {"paper",
+         "the PRL's scene (data/scenes/paper.ini): N = 1e4, t_max = 2e5 (1e7 steps), "
+         "dt = 0.02, p = 1e-4, phi0 = 0.05, width 0.1; arrest threshold 3e-8, since the "
+         "PRL's 1e-9 lies below the arrested floor at N = 1e4 under this cell",
+         {{"n", "10000"},
+          {"t-max", "2e5"},
+          {"dt", "0.02"},
+          {"p", "1e-4"},
+          {"phi0", "0.05"},
+          {"width", "0.1"},
+          {"gamma-dot-min", "3e-8"}}},
+    };
+    return all;
+}
+
+std::string presets_help() {
+    std::string out = "Presets (--preset; a scene file or an explicit option wins):\n";
+    for (const Preset& p : presets()) {
+        out += "  " + p.name + ": " + p.what;
+        if (!p.values.empty()) {
+            out += "\n      sets";
+            for (const auto& [k, v] : p.values)
+                out += " --" + k + " " + v;
+        }
+        out += "\n";
+    }
+    return out;
+}
+
 void SimulateOptions::finish() {
+    // A preset fills the options neither the command line nor the scene gave: po::store keeps
+    // the values stored first and replaces only defaults.
+    if (vm_.count("preset")) {
+        const std::string name = vm_["preset"].as<std::string>();
+        const auto p = std::find_if(presets().begin(), presets().end(),
+                                    [&](const Preset& x) { return x.name == name; });
+        if (p == presets().end())
+            throw ConfigError("--preset must be fast, default or paper (got '" + name + "')");
+        std::vector<std::string> tokens;
+        for (const auto& [k, v] : p->values) {
+            tokens.push_back("--" + k);
+            tokens.push_back(v);
+        }
+        po::store(po::command_line_parser(tokens).options(model_).run(), vm_);
+        config_.preset = name;
+    }
     po::notify(vm_);
     config_.seed = seed_;
     auto& ct = config_.sim.contact;
@@ -198,6 +255,8 @@ sim::ParameterList parameter_list(const sim::RunConfig& c) {
         std::string text;
         if constexpr (std::is_same_v<T, double>)
             text = format_number(v);
+        else if constexpr (std::is_same_v<T, std::string>)
+            text = v;
         else if constexpr (std::is_same_v<T, sim::Sampling>)
             text = v == sim::Sampling::linear ? "linear" : "log"; // the option's spelling
         else if constexpr (std::is_enum_v<T>)

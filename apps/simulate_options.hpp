@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <istream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace flowarrest::cli {
 
@@ -47,6 +49,14 @@ class SimulateOptions {
     boost::program_options::options_description model_;
     boost::program_options::variables_map vm_;
 };
+
+// The presets of --preset: a name, what it is for, and the option values it sets.
+struct Preset {
+    std::string name, what;
+    std::vector<std::pair<std::string, std::string>> values;
+};
+const std::vector<Preset>& presets();
+std::string presets_help(); // for simulate --help
 
 // Every parameter of a run as (name, text), as run files and time series headers record them.
 sim::ParameterList parameter_list(const sim::RunConfig& c);

@@ -24,6 +24,9 @@ struct RunConfig {
     double width = 0.1;     // polydispersity: diameters in [(1-w) d, (1+w) d]
     double phi0 = 0.05;     // initial packing fraction (PRL)
     std::uint64_t seed = 1; // positions and diameters
+    // The preset simulate resolved the other values from (none, fast, default, paper): a
+    // record of where they came from, not read by the run.
+    std::string preset = "none";
     SimulationParams sim;   // contact model, dt, skin, ...
     double p_a = 1e-4;      // applied pressure, k_n/d (PRL)
     double tau_a = 0.0;     // applied shear stress S_xy, k_n/d

@@ -16,7 +16,8 @@ namespace flowarrest::sim {
 enum class Stored { always, optional };
 
 // Calls visit(name, member, stored) for every field, in the order of the parameter line;
-// member is a (const) reference to a double, long, std::uint64_t or one of the enums below.
+// member is a (const) reference to a double, long, std::uint64_t, std::string or one of the
+// enums below.
 template <class Config, class Visitor> void visit_config_fields(Config& c, Visitor&& visit) {
     auto& ct = c.sim.contact;
     const Stored a = Stored::always, o = Stored::optional;
@@ -63,6 +64,7 @@ template <class Config, class Visitor> void visit_config_fields(Config& c, Visit
     visit("sampling", c.sampling, a);
     visit("samples_per_decade", c.samples_per_decade, a);
     visit("sample_interval", c.sample_interval, a);
+    visit("preset", c.preset, o);
 }
 
 // Every value of each stored enum. The order is frozen: the oldest run files hold some enums

@@ -283,6 +283,8 @@ void write_config(H5::Group& g, const RunConfig& c) {
         using T = std::decay_t<decltype(v)>;
         if constexpr (std::is_same_v<T, double>)
             put_d(g, name, v);
+        else if constexpr (std::is_same_v<T, std::string>)
+            attr_string(g, name, v);
         else if constexpr (std::is_enum_v<T>)
             attr_string(g, name, to_string(v)); // by name: an ordinal would change with the enum
         else
@@ -298,6 +300,8 @@ RunConfig read_config(const H5::Group& g, const std::string& path) {
         using T = std::decay_t<decltype(v)>;
         if constexpr (std::is_same_v<T, double>)
             v = get_d(g, name, path);
+        else if constexpr (std::is_same_v<T, std::string>)
+            v = get_s(g, name, path);
         else if constexpr (std::is_enum_v<T>)
             v = get_enum<T>(g, name, path);
         else

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -257,4 +258,52 @@ TEST_F(SimulateCli, ExtendedXyzDumpHasAFramePerSample) {
     // One frame at t = 0 and one per recorded sample after it.
     EXPECT_EQ(frames, lines(slurp(dir_ / "ts.tsv")) - 2);
     EXPECT_FALSE(fs::exists(xyz.string() + ".tmp"));
+}
+
+namespace {
+// The parameter line (the time series' first line) as name -> value.
+std::map<std::string, std::string> parameters_of(const fs::path& series) {
+    std::map<std::string, std::string> out;
+    std::istringstream line(slurp(series).substr(0, slurp(series).find('\n')));
+    for (std::string item; line >> item;)
+        if (const auto eq = item.find('='); eq != std::string::npos)
+            out[item.substr(0, eq)] = item.substr(eq + 1);
+    return out;
+}
+} // namespace
+
+TEST_F(SimulateCli, PresetsFillWhatNeitherTheSceneNorTheCommandLineGave) {
+    const fs::path series = dir_ / "series.tsv";
+    // paper: N = 1e4, t_max 2e5, threshold 3e-8; the explicit --n and --t-max win.
+    ASSERT_EQ(run("--preset paper --n 100 --t-max 10 --timeseries " + series.string()).code, 0);
+    auto p = parameters_of(series);
+    EXPECT_EQ(p["preset"], "paper");
+    EXPECT_EQ(p["n"], "100");
+    EXPECT_EQ(p["t_max"], "10");
+    EXPECT_EQ(p["gamma_dot_min"], "3e-08");
+    EXPECT_EQ(p["dt"], "0.02");
+    // fast changes dt; a scene's dt wins over it, the command line over both.
+    const fs::path scene = file("dt.ini", "dt = 0.03\nn = 100\n");
+    ASSERT_EQ(run("--preset fast --t-max 10 --n 100 --timeseries " + series.string()).code, 0);
+    EXPECT_NE(parameters_of(series)["dt"], "0.02");
+    ASSERT_EQ(run("--scene " + scene.string() + " --preset fast --t-max 10 --timeseries " +
+                  series.string())
+                  .code,
+              0);
+    EXPECT_EQ(parameters_of(series)["dt"], "0.03");
+    ASSERT_EQ(run("--scene " + scene.string() + " --preset fast --dt 0.01 --t-max 1 --timeseries " +
+                  series.string())
+                  .code,
+              0);
+    EXPECT_EQ(parameters_of(series)["dt"], "0.01");
+    // No preset: recorded as none.
+    ASSERT_EQ(run("--n 100 --t-max 10 --timeseries " + series.string()).code, 0);
+    EXPECT_EQ(parameters_of(series)["preset"], "none");
+    // An unknown one: one line naming it, exit 2.
+    const Result bad = run("--preset quick --n 100");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_EQ(lines(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find("'quick'"), std::string::npos) << bad.err;
+    // --help lists what each sets.
+    EXPECT_NE(run("--help").out.find("paper: the PRL's scene"), std::string::npos);
 }

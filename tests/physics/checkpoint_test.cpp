@@ -240,6 +240,7 @@ TEST(Checkpoint, EveryConfigurationFieldRoundTripsThroughTheRunFile) {
     c.mu_every = 5;
     c.runaway_width_factor = 2.5;
     c.runaway_stretch = 7.0;
+    c.preset = "fast";
     ArrestRun run(c);
     run.advance([] { return true; }, 10); // one pause: a checkpoint of a run under way
     const auto path = std::filesystem::temp_directory_path() / "flowarrest_fields_test.h5";
@@ -296,6 +297,7 @@ TEST(Checkpoint, EveryConfigurationFieldRoundTripsThroughTheRunFile) {
     EXPECT_EQ(r.mu_every, c.mu_every);
     EXPECT_EQ(r.runaway_width_factor, c.runaway_width_factor);
     EXPECT_EQ(r.runaway_stretch, c.runaway_stretch);
-    EXPECT_EQ(sizeof(RunConfig), 336u) << "RunConfig changed: serialise the new field and add it "
+    EXPECT_EQ(r.preset, c.preset);
+    EXPECT_EQ(sizeof(RunConfig), 368u) << "RunConfig changed: serialise the new field and add it "
                                           "to this test";
 }
