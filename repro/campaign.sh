@@ -7,9 +7,17 @@
 # Then the grid pipeline's tables from the same records: runs.tsv, ensemble.tsv, powerlaw.tsv,
 # powerlaw_lognormal.tsv, table.tsv, table_lognormal.tsv. DIR/campaign.log has one line per
 # round: what it ran, why, and mu_c with its interval.
+# Rounds run JOBS at a time on this machine, or, with FLOWARREST_CAMPAIGN_EXECUTOR=slurm, as
+# one Slurm array per round (repro/slurm.sh's task runner and settings).
 # Usage: bash repro/campaign.sh DIR BIN SCENE N MU_S P_A JOBS "SIM_OPTIONS" "CAMPAIGN_OPTIONS"
 set -euo pipefail
 dir=$1 bin=$2 scene=$3 n=$4 mu_s=$5 p_a=$6 jobs=$7 sim_options=$8 campaign_options=$9
+executor=${FLOWARREST_CAMPAIGN_EXECUTOR:-local}
+case "$executor" in local | slurm) ;; *)
+    echo "campaign.sh: FLOWARREST_CAMPAIGN_EXECUTOR must be local or slurm (got '$executor')" >&2
+    exit 2
+    ;;
+esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 mkdir -p "$dir/runs"
 stamp="$dir/parameters"
@@ -42,17 +50,27 @@ while :; do
         while read -r tau seed t_max extend; do
             base="$dir/runs/$tau/$seed"
             if [ "$extend" = 1 ]; then
-                echo "$bin/simulate --resume $base.h5 --t-max $t_max --timeseries $base.series.tsv > $base.tsv.tmp && mv $base.tsv.tmp $base.tsv"
+                echo "bash $root/repro/run_one.sh $base.tsv $stamp $scene $bin --extend $t_max"
             else
                 echo "bash $root/repro/run_one.sh $base.tsv $stamp $scene $bin -- --scene $scene --n $n --mu-s $mu_s --p $p_a --tau $tau --seed $seed --t-max $t_max $sim_options"
             fi
         done > "$dir/round.sh"
     before=$(find "$dir/runs" -name '[0-9]*.tsv' ! -name '*.series.tsv' -newer "$dir/plan.tsv" | wc -l)
-    while IFS= read -r command; do
-        while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
-        bash -c "$command" &
-    done < "$dir/round.sh"
-    wait || true
+    if [ "$executor" = slurm ]; then
+        # One array per round through the Slurm back end's task runner (srun per run; an
+        # interrupted task requeues itself and resumes from the run files); wait for it.
+        mkdir -p "$dir/slurm"
+        mapfile -t opts < <(bash "$root/repro/slurm.sh" options)
+        sbatch --wait --parsable --job-name="fa-campaign-$round" --array="0-$((planned - 1))" \
+            --requeue --open-mode=append --output="$dir/slurm/round-$round.%a.log" "${opts[@]}" \
+            --wrap "bash $root/repro/slurm.sh task $dir/round.sh 1" > "$dir/slurm/round-$round.job" || true
+    else
+        while IFS= read -r command; do
+            while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
+            bash -c "$command" &
+        done < "$dir/round.sh"
+        wait || true
+    fi
     done_now=$(find "$dir/runs" -name '[0-9]*.tsv' ! -name '*.series.tsv' -newer "$dir/plan.tsv" | wc -l)
     # A round whose runs all failed would be proposed again: stop and name the failures.
     if [ "$((done_now - before))" -eq 0 ]; then

@@ -5,6 +5,7 @@
 #   bash repro/slurm.sh status SCALE OUT BIN    (make -C repro SCALE=... slurm-status)
 #   bash repro/slurm.sh task LIST CHUNK         (inside an array task; not for users)
 #   bash repro/slurm.sh finish SCALE OUT BIN    (the dependent job: tables and figures)
+#   bash repro/slurm.sh options                 (the sbatch options of the settings below)
 # submit lists the runs that are not done with `make -n` (one `repro/run_one.sh` line each,
 # the very command the Makefile runs), leaves out those still pending or running in an
 # earlier submission and those that failed (RETRY_FAILED=1 retries them), writes the lines to
@@ -271,5 +272,6 @@ submit) [ $# -eq 3 ] || die "usage: slurm.sh submit SCALE OUT BIN"; submit "$@" 
 status) [ $# -eq 3 ] || die "usage: slurm.sh status SCALE OUT BIN"; status "$@" ;;
 task) [ $# -eq 2 ] || die "usage: slurm.sh task LINES CHUNK"; task "$@" ;;
 finish) [ $# -eq 3 ] || die "usage: slurm.sh finish SCALE OUT BIN"; finish "$@" ;;
+options) load_settings; sbatch_options ;; # the sbatch options of the settings, one per line (campaign.sh)
 *) die "usage: slurm.sh submit|status|finish SCALE OUT BIN (see the header of repro/slurm.sh)" ;;
 esac

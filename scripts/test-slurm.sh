@@ -7,7 +7,8 @@
 #     are the same apart from wall_s and that the tables and figures are identical;
 #  4. sends SIGTERM to one running array task (scancel --signal=TERM), and checks that the run
 #     was interrupted, its task requeued and resumed, and its record equals the plain one;
-#  5. stops the daemons it started.
+#  5. runs a tiny adaptive campaign with Slurm as its executor (repro/campaign.sh);
+#  6. stops the daemons it started.
 # Usage: bash scripts/test-slurm.sh [WORK_DIR]   (about 5-10 minutes on 2 cores)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -180,4 +181,17 @@ interrupted_run=$(sed -n 's/.*interrupted (checkpoint written): //p' "$task_log"
 [ -s "$interrupted_run" ] || fail "the interrupted run $interrupted_run has no record"
 [ ! -e "$interrupted_run.exit" ] || fail "the interrupted run still has its exit marker"
 log "the interrupted run ${interrupted_run#"$cluster"/runs/} finished after the requeue"
-log "passed: records (apart from wall_s), tables and figures equal; interrupted run resumed"
+log "records (apart from wall_s), tables and figures equal; interrupted run resumed"
+
+# 5. the adaptive campaign with Slurm as its executor (one array per round), tiny budget
+campaign="$work/campaign"
+FLOWARREST_CAMPAIGN_EXECUTOR=slurm bash "$root/repro/campaign.sh" "$campaign" "$bin" \
+    "$root/data/scenes/small.ini" 100 1 1e-4 2 "--gamma-dot-min 5e-7" \
+    "--ratio-lo 0.1 --ratio-hi 0.6 --bracket-seeds 1 --bracket-width 0.3 --design-seeds 2 --max-runs 8 --run-t-max 3000" \
+    > "$work/campaign.log" 2>&1 || fail "the campaign through Slurm failed (see $work/campaign.log)"
+grep -q 'phase done' "$campaign/campaign.log" || fail "the campaign did not finish (see $campaign/campaign.log)"
+arrays=$(find "$campaign/slurm" -name 'round-*.job' -size +0 | wc -l)
+[ "$arrays" -ge 2 ] || fail "expected one Slurm array per round, found $arrays"
+[ -s "$campaign/table.tsv" ] || [ -s "$campaign/table_lognormal.tsv" ] || fail "the campaign made no table"
+log "campaign through Slurm: $arrays arrays, $(awk 'NR > 1' "$campaign/runs.tsv" | wc -l) runs, tables made"
+log "passed"

@@ -30,4 +30,18 @@ grep -q 'running 0' "$dir/err2" || fail "the second call did not find the campai
 if bash "$root/repro/campaign.sh" "$dir/c" "$bin" "$root/data/scenes/small.ini" 200 1 1e-4 2 \
     "" "$options" 2> "$dir/err3"; then fail "a changed N was accepted"; fi
 [ "$(wc -l < "$dir/err3")" -eq 1 ] || fail "the refusal is not one line: $(cat "$dir/err3")"
+# run_one.sh --extend continues a censored run to a later t_max, once.
+e="$dir/e"
+mkdir -p "$e"
+echo stamp > "$e/parameters"
+bash "$root/repro/run_one.sh" "$e/1.tsv" "$e/parameters" "$root/data/scenes/small.ini" "$bin" -- \
+    --scene "$root/data/scenes/small.ini" --n 100 --tau 6e-5 --t-max 50 || fail "the short run failed"
+[ "$(cut -f6,8 "$e/1.tsv")" = "0	50" ] || fail "expected a censored record at t_max 50: $(cat "$e/1.tsv")"
+bash "$root/repro/run_one.sh" "$e/1.tsv" "$e/parameters" "$root/data/scenes/small.ini" "$bin" --extend 100 ||
+    fail "the extension failed"
+[ "$(cut -f8 "$e/1.tsv")" = "100" ] || fail "the extended record's t_max is not 100: $(cat "$e/1.tsv")"
+touch -d '1 hour ago' "$e/1.h5"
+bash "$root/repro/run_one.sh" "$e/1.tsv" "$e/parameters" "$root/data/scenes/small.ini" "$bin" --extend 100 ||
+    fail "the repeated extension failed"
+[ "$(stat -c %Y "$e/1.h5")" -lt "$(date -d '30 minutes ago' +%s)" ] || fail "a done extension ran again"
 echo "CampaignDriver: passed ($rounds rounds, $runs runs)"
