@@ -10,6 +10,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <iostream>
@@ -27,7 +28,34 @@ struct FrictionRow {
     long n_runs = 0, n_arrested = 0;
     // ensemble groups: (mean mu, phi, phi_sd, n_arrested)
     std::vector<std::array<double, 4>> groups;
+    // ...and for the bracket: (tau_a, runs, mu of the arrested runs, mu of all runs)
+    std::vector<std::array<double, 4>> outcomes;
 };
+
+// The bracket of mu_c from the outcomes alone (no model): the measured mu of the arrested
+// runs at the largest ratio where at least half arrested by t_max, and the measured mu of all
+// runs at the next larger ratio, where fewer did. NaN where there is no such group.
+std::pair<double, double> bracket(std::vector<std::array<double, 4>> outcomes,
+                                  const std::vector<std::array<double, 4>>& groups) {
+    const double nan = std::nan("");
+    std::vector<std::size_t> order(outcomes.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+        order[k] = k;
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return outcomes[a][0] < outcomes[b][0]; });
+    auto fraction = [&](std::size_t k) { return groups[k][3] / outcomes[k][1]; };
+    long a = -1;
+    for (std::size_t i = 0; i < order.size(); ++i)
+        if (fraction(order[i]) >= 0.5)
+            a = static_cast<long>(i);
+    if (a < 0)
+        return {nan, nan};
+    const double lo = outcomes[order[static_cast<std::size_t>(a)]][2];
+    for (std::size_t i = static_cast<std::size_t>(a) + 1; i < order.size(); ++i)
+        if (fraction(order[i]) < 0.5)
+            return {lo, outcomes[order[i]][3]};
+    return {lo, nan};
+}
 
 bool is_undefined(double v) { return cli::Table::missing(v); }
 
@@ -49,7 +77,9 @@ int body(int argc, char** argv) {
                "One row per friction mu_s: mu_c and alpha (with errors) and t0 from powerlaw\n"
                "rows; phi_c = mean phi of the arrested runs at the largest stress ratio below\n"
                "mu_c (PRL), its error the standard error of that mean; runs and arrests from\n"
-               "ensemble rows.\n\n"
+               "ensemble rows; mu_c_bracket_lo/hi: the model-free bracket of mu_c, the measured\n"
+               "mu at the largest ratio where at least half the runs arrested by t_max and at\n"
+               "the next larger one, where fewer did.\n\n"
             << options;
         return cli::kExitOk;
     }
@@ -91,6 +121,8 @@ int body(int argc, char** argv) {
                 r.n_arrested += static_cast<long>(arrested);
                 r.groups.push_back(
                     {t.column("mu")[i], t.column("phi")[i], t.column("phi_sd")[i], arrested});
+                r.outcomes.push_back({t.column("tau_a")[i], t.column("n")[i], t.column("mu")[i],
+                                      t.find("mu_all") >= 0 ? t.column("mu_all")[i] : std::nan("")});
             }
         } else {
             throw InputError(path + ": neither an ensemble table (mu_s, tau_a, n_arrested, ...) nor a "
@@ -99,8 +131,9 @@ int body(int argc, char** argv) {
     }
 
     cli::OutputTable out;
-    out.columns = {"mu_s",  "mu_c",      "mu_c_err", "phi_c",  "phi_c_err",
-                   "alpha", "alpha_err", "t0",       "n_runs", "n_arrested"};
+    out.columns = {"mu_s",      "mu_c",           "mu_c_err",       "phi_c",
+                   "phi_c_err", "alpha",          "alpha_err",      "t0",
+                   "n_runs",    "n_arrested",     "mu_c_bracket_lo", "mu_c_bracket_hi"};
     for (const auto& [mu_s, r] : rows) {
         std::vector<cli::Field> row{mu_s};
         if (r.has_fit) {
@@ -137,6 +170,9 @@ int body(int argc, char** argv) {
         }
         row.push_back(r.n_runs);
         row.push_back(r.n_arrested);
+        const auto [lo, hi] = bracket(r.outcomes, r.groups);
+        row.push_back(is_undefined(lo) ? cli::Field{cli::Undefined{}} : cli::Field{lo});
+        row.push_back(is_undefined(hi) ? cli::Field{cli::Undefined{}} : cli::Field{hi});
         out.rows.push_back(std::move(row));
     }
     const std::string text = format == Format::tsv

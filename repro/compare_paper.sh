@@ -3,7 +3,9 @@
 # value, the target range of issue 10, ours with its 95% interval (estimate +- 1.96 standard
 # errors of tabulate's table), whether our estimate lies in the target range (and by how much
 # it misses), and the precision target: mu_c's 95% half-width <= 0.03, alpha's relative
-# error <= 50%; phi_c within 0.01 of the PRL.
+# error <= 50%; phi_c within 0.01 of the PRL. The model-free bracket of mu_c (tabulate's
+# mu_c_bracket_lo/hi: the measured mu where at least half the runs arrested by t_max, and at
+# the next ratio, where fewer did) is shown beside the fit.
 # PRL values: mu_c = 0.35 (mu_s = 1), ~0.25 (0.065), ~0.12 (0.001); phi_c = 0.59 (1), 0.64
 # (0.001) (text and Fig. 5; 0.065 read "in between"); alpha ~ 1 at the ends, > 1 between
 # (Fig. 5b: read as 1 at mu_s = 0.001 and 1; at 0.065 "> 1").
@@ -30,6 +32,11 @@ function in_range(v, lo, hi) { return (v >= lo && v <= hi) ? "yes" : sprintf("no
     else
         printf "| mu_c | %s | %s | [%.2f, %.2f], half-width <= 0.03 | not determined (%s) | -- | missed |\n", key, paper_mu[key],
             lo_mu[key], hi_mu[key], (num(mc) ? "no error" : "no fit")
+    bl = $col["mu_c_bracket_lo"]; bh = $col["mu_c_bracket_hi"]
+    if (num(bl))
+        printf "| mu_c bracket (model-free) | %s | %s | [%.2f, %.2f] | (%.3f, %s) | %s | -- |\n", key, paper_mu[key],
+            lo_mu[key], hi_mu[key], bl, (num(bh) ? sprintf("%.3f", bh) : "none flowed"),
+            ((num(bh) ? bh : 1e9) >= lo_mu[key] && bl <= hi_mu[key] ? "overlaps" : sprintf("no (by %.3f)", bl > hi_mu[key] ? bl - hi_mu[key] : lo_mu[key] - bh))
     if (num(pc) && num(pce)) {
         if (key == "0.065")
             printf "| phi_c | %s | between | between the two ends | %s | see the ends | -- |\n", key, interval(pc, pce)

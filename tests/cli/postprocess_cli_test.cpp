@@ -232,11 +232,15 @@ TEST_F(PostprocessCli, EnsemblePipesIntoPowerlaw) {
     EXPECT_EQ(count_lines(table), 2 + 2) << table;
     EXPECT_NE(
         table.find(
-            "mu_s\tmu_c\tmu_c_err\tphi_c\tphi_c_err\talpha\talpha_err\tt0\tn_runs\tn_arrested"),
+            "mu_s\tmu_c\tmu_c_err\tphi_c\tphi_c_err\talpha\talpha_err\tt0\tn_runs\tn_arrested\t"
+            "mu_c_bracket_lo\tmu_c_bracket_hi\n"),
         std::string::npos);
     // phi_c: every synthetic run has phi = 0.6 (the mean is 0.6 to round-off, its error ~1e-16).
     EXPECT_NE(table.find("\t0.6000000000000"), std::string::npos) << table;
-    EXPECT_NE(table.find("\t360\t360\n"), std::string::npos) << table; // 6 x 60 runs, all arrested
+    // 6 x 60 runs, all arrested; so the model-free bracket of mu_c has its lower end at the
+    // largest ratio (mu = 0.35 x 0.925 = 0.32375 at mu_s = 1) and no upper end (NA).
+    EXPECT_NE(table.find("\t360\t360\t0.32375"), std::string::npos) << table;
+    EXPECT_NE(table.find("\tNA\n"), std::string::npos) << table;
     const std::string md = std::string(TABULATE_BIN) + " --format markdown " + ensemble.string() +
                            " " + (dir_ / "powerlaw.tsv").string() + " > " +
                            (dir_ / "table.md").string();
@@ -280,5 +284,23 @@ TEST_F(PostprocessCli, KsComparesTheArrestTimesOfTwoFiles) {
     EXPECT_NE(empty.code, 0);
     EXPECT_EQ(count_lines(empty.err), 1) << empty.err;
     EXPECT_FALSE(fs::exists(dir_ / "ks.tsv"));
+}
+} // namespace
+
+namespace {
+TEST_F(PostprocessCli, TabulateBracketsMuCFromTheOutcomesAlone) {
+    // Largest ratio with at least half arrested: 3e-5 (5 of 10), its arrested runs' mu 0.31;
+    // the next larger ratio has 2 of 10: all its runs' mu, 0.41. No powerlaw table: no fit.
+    const fs::path ensemble = file("ensemble.tsv", "mu_s\ttau_a\tmu\tn\tn_arrested\tphi\tphi_sd\tmu_all\n"
+                                                   "1\t1e-5\t0.11\t10\t10\t0.59\t0.001\t0.11\n"
+                                                   "1\t3e-5\t0.31\t10\t5\t0.59\t0.001\t0.305\n"
+                                                   "1\t2e-5\t0.21\t10\t6\t0.59\t0.001\t0.21\n"
+                                                   "1\t5e-5\tNA\t10\t0\tNA\tNA\t0.52\n"
+                                                   "1\t4e-5\t0.40\t10\t2\t0.59\t0.001\t0.41\n");
+    const std::string cmd = std::string(TABULATE_BIN) + " " + ensemble.string() + " > " +
+                            (dir_ / "table.tsv").string();
+    ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
+    const std::string table = slurp(dir_ / "table.tsv");
+    EXPECT_NE(table.find("\t50\t23\t0.31\t0.41\n"), std::string::npos) << table;
 }
 } // namespace
