@@ -103,6 +103,9 @@ $(OUT)/table.md: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
 # simulate's default 1e-9).
 THRESHOLD := $(or $(FIG2_THRESHOLD),$(shell awk -F'[ =]+' '$$1 == "gamma-dot-min" { print $$2 }' $(SCENE)),1e-9)
 FIG2_SERIES := $(foreach t,$(TAUS_$(FIG2_FRICTION)),$(OUT)/runs/$(FIG2_FRICTION)/$(t)/1.tsv)
+ifeq ($(DONE_ONLY),1)
+FIG2_SERIES := $(filter $(RUNS),$(FIG2_SERIES))
+endif
 $(OUT)/fig2.png: $(FIG2_SERIES) $(ROOT)/repro/plots/fig2.gp
 	gnuplot -e "files='$(FIG2_SERIES:.tsv=.series.tsv)'; out='$(OUT)/fig2'; threshold=$(THRESHOLD)" \
 	    $(ROOT)/repro/plots/fig2.gp
