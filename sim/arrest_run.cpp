@@ -155,18 +155,11 @@ ArrestRun::ArrestRun(const RunConfig& config, const RunCheckpoint& cp)
     solid_volume_ = solid_volume(cp.simulation.particles);
     sim_ = std::make_unique<Simulation>(cp.simulation, config_.sim, std::move(driver));
     detector_.restore(cp.detector);
-    samples_ = cp.samples;
-    mu_history_.assign(cp.mu_history.begin(), cp.mu_history.end());
-    sample_index_ = cp.sample_index;
-    finished_ = cp.finished;
-    runaway_ = cp.runaway;
-    wall_seconds_ = cp.wall_seconds;
-    mu_at_arrest_ = cp.mu_at_arrest;
-    mu_window_used_ = cp.mu_window_used;
+    progress_ = cp.progress;
     // A censored run given a later t_max continues.
-    if (finished_ && !detector_.arrested() && !runaway_ &&
+    if (progress_.finished && !detector_.arrested() && !progress_.runaway &&
         sim_->time() < config_.t_max - 0.5 * config_.sim.dt)
-        finished_ = false;
+        progress_.finished = false;
 }
 
 RunCheckpoint ArrestRun::checkpoint() const {
@@ -176,14 +169,7 @@ RunCheckpoint ArrestRun::checkpoint() const {
     cp.half_kicks = driver_->half_kicks();
     cp.quench_remaining = driver_->quench_remaining();
     cp.detector = detector_.state();
-    cp.samples = samples_;
-    cp.mu_history.assign(mu_history_.begin(), mu_history_.end());
-    cp.sample_index = sample_index_;
-    cp.finished = finished_;
-    cp.runaway = runaway_;
-    cp.wall_seconds = wall_seconds_;
-    cp.mu_at_arrest = mu_at_arrest_;
-    cp.mu_window_used = mu_window_used_;
+    cp.progress = progress_;
     return cp;
 }
 
@@ -219,8 +205,8 @@ RunSample ArrestRun::sample_now() const {
 }
 
 void ArrestRun::record_sample() {
-    samples_.push_back(sample_now());
-    ++sample_index_;
+    progress_.samples.push_back(sample_now());
+    ++progress_.sample_index;
     if (observer_)
         observer_(*this);
 }
@@ -232,7 +218,7 @@ std::pair<double, double> ArrestRun::mu_window_mean(double t_end) const {
     const bool all = config_.arrest.criterion == ArrestCriterion::first_crossing;
     double sum = 0.0, first = t_end;
     long count = 0;
-    for (const auto& [tt, mu] : mu_history_)
+    for (const auto& [tt, mu] : progress_.mu_history)
         if (all || (tt >= t_end - config_.mu_window && tt <= t_end)) {
             sum += mu;
             first = std::min(first, tt);
@@ -251,9 +237,9 @@ double ArrestRun::mu_history_span() const {
 
 double ArrestRun::next_sample_time() const {
     if (config_.sampling == Sampling::linear)
-        return static_cast<double>(sample_index_) * config_.sample_interval;
+        return static_cast<double>(progress_.sample_index) * config_.sample_interval;
     // Sample 0 is t = 0; then t = 10^((k - 1) / samples_per_decade) tau0 for k >= 1.
-    return std::pow(10.0, static_cast<double>(sample_index_ - 1) / config_.samples_per_decade);
+    return std::pow(10.0, static_cast<double>(progress_.sample_index - 1) / config_.samples_per_decade);
 }
 
 namespace {
@@ -270,25 +256,25 @@ double cell_stretch(const Mat3& h) {
 bool ArrestRun::advance(const std::function<bool()>& pause, long pause_check_steps) {
     const double start = omp_get_wtime();
     Simulation& s = *sim_;
-    while (!finished_) {
+    while (!progress_.finished) {
         s.step();
         const double t = s.time();
         const Mat3& L = s.cell().velocity_gradient();
         const double rate =
             config_.arrest.rate == ArrestRate::full ? full_strain_rate(L) : shear_rate_invariant(L);
         if (s.step_count() % config_.mu_every == 0) {
-            mu_history_.emplace_back(t, stress_invariants(s.stress()).mu);
+            progress_.mu_history.emplace_back(t, stress_invariants(s.stress()).mu);
             // Under the sustained criterion t_c lies sustain_time in the past when it is
             // found, so the window before it must still be at hand.
-            while (!mu_history_.empty() && mu_history_.front().first < t - mu_history_span())
-                mu_history_.pop_front();
+            while (!progress_.mu_history.empty() && progress_.mu_history.front().first < t - mu_history_span())
+                progress_.mu_history.pop_front();
         }
         const bool was_arrested = detector_.arrested();
         const bool arrested = detector_.update(t, rate, solid_volume_ / s.cell().volume());
         if (arrested && !was_arrested) {
             const auto [mean, used] = mu_window_mean(*detector_.t_c());
-            mu_at_arrest_ = used < 0.0 ? stress_invariants(s.stress()).mu : mean;
-            mu_window_used_ = std::max(used, 0.0);
+            progress_.mu_at_arrest = used < 0.0 ? stress_invariants(s.stress()).mu : mean;
+            progress_.mu_window_used = std::max(used, 0.0);
             record_sample(); // the state at t_c (at t_c + sustain_time when sustained)
         }
         if (t >= next_sample_time())
@@ -297,30 +283,30 @@ bool ArrestRun::advance(const std::function<bool()>& pause, long pause_check_ste
         const bool done_censored = t >= config_.t_max - 0.5 * config_.sim.dt;
         // Checked every step (three cross products): it must stop the run before the
         // neighbour list can no longer be built.
-        runaway_ = !arrested && (s.cell().perpendicular_widths().minCoeff() <
+        progress_.runaway = !arrested && (s.cell().perpendicular_widths().minCoeff() <
                                      config_.runaway_width_factor * s.listing_range() ||
                                  cell_stretch(s.cell().h()) > config_.runaway_stretch);
-        if (done_arrested || done_censored || runaway_) {
-            if (samples_.back().t != t)
+        if (done_arrested || done_censored || progress_.runaway) {
+            if (progress_.samples.back().t != t)
                 record_sample();
-            finished_ = true;
+            progress_.finished = true;
         }
         if (pause && s.step_count() % pause_check_steps == 0 && pause())
             break;
     }
-    wall_seconds_ += omp_get_wtime() - start;
-    return finished_;
+    progress_.wall_seconds += omp_get_wtime() - start;
+    return progress_.finished;
 }
 
 void ArrestRun::extend(double t_max) {
     if (!(t_max > config_.t_max))
         throw ConfigError(must_be("t_max of the extension", t_max, "> the run's t_max"));
-    if (runaway_)
+    if (progress_.runaway)
         throw ConfigError("cannot extend a run that ended as a runaway flow (its cell became "
                           "too thin or too stretched to continue)");
     config_.t_max = t_max;
     if (!detector_.arrested())
-        finished_ = false;
+        progress_.finished = false;
 }
 
 RunResult ArrestRun::result() const {
@@ -330,16 +316,16 @@ RunResult ArrestRun::result() const {
     r.t_c_sustained = detector_.t_c_sustained().value_or(-1.0);
     r.t_c_first_crossing = detector_.t_first_crossing().value_or(-1.0);
     r.t_end = sim_->time();
-    r.runaway = runaway_;
+    r.runaway = progress_.runaway;
     r.t_max = config_.t_max;
     r.steps = sim_->step_count();
     const RunSample now = sample_now();
     if (r.arrested) {
-        r.mu = mu_at_arrest_;
-        r.mu_window_used = mu_window_used_;
+        r.mu = progress_.mu_at_arrest;
+        r.mu_window_used = progress_.mu_window_used;
         // phi and Z at t_c: the first sample at or after it (recorded at arrest; under the
         // sustained criterion at most sustain_time later, with the rate below threshold since).
-        for (const auto& smp : samples_)
+        for (const auto& smp : progress_.samples)
             if (smp.t >= r.t_c) {
                 r.phi = smp.phi;
                 r.Z = smp.Z;
@@ -352,7 +338,7 @@ RunResult ArrestRun::result() const {
         r.phi = now.phi;
         r.Z = now.Z;
     }
-    r.wall_seconds = wall_seconds_;
+    r.wall_seconds = progress_.wall_seconds;
     return r;
 }
 

@@ -100,6 +100,18 @@ struct RunResult {
     double wall_seconds = 0;
 };
 
+// What an ArrestRun has recorded and decided so far (beside the simulation, the cell driver
+// and the detector, which keep their own state): held as one member, so that a checkpoint
+// copies it whole.
+struct RunProgress {
+    std::vector<RunSample> samples;
+    std::deque<std::pair<double, double>> mu_history; // (t, mu) over the last mu_window
+    long sample_index = 0;
+    bool finished = false;
+    bool runaway = false; // ended early, censored: the flowing cell became too thin
+    double wall_seconds = 0, mu_at_arrest = 0, mu_window_used = 0;
+};
+
 // Everything an ArrestRun needs to continue bit for bit.
 struct RunCheckpoint {
     SimulationState simulation;
@@ -107,12 +119,7 @@ struct RunCheckpoint {
     long half_kicks = 0;
     long quench_remaining = 0; // overshoots the driver's volume quench may still stop
     ArrestDetector::State detector;
-    std::vector<RunSample> samples;
-    std::vector<std::pair<double, double>> mu_history;
-    long sample_index = 0;
-    bool finished = false;
-    bool runaway = false;
-    double wall_seconds = 0, mu_at_arrest = 0, mu_window_used = 0;
+    RunProgress progress;
 };
 
 class ArrestRun {
@@ -125,12 +132,12 @@ class ArrestRun {
     // Advances until the run is finished or pause() returns true (asked every
     // pause_check_steps steps, e.g. for checkpoints or signals). Returns finished().
     bool advance(const std::function<bool()>& pause = nullptr, long pause_check_steps = 1000);
-    bool finished() const { return finished_; }
+    bool finished() const { return progress_.finished; }
     // Extends a finished censored run to a later t_max.
     void extend(double t_max);
 
     RunResult result() const;
-    const std::vector<RunSample>& samples() const { return samples_; }
+    const std::vector<RunSample>& samples() const { return progress_.samples; }
     const RunConfig& config() const { return config_; }
     const Simulation& simulation() const { return *sim_; }
     // Which contact kernel runs (the same bits either way; for tests and benchmarks).
@@ -157,15 +164,9 @@ class ArrestRun {
     RunConfig config_;
     std::unique_ptr<Simulation> sim_;
     const ParrinelloRahman* driver_ = nullptr; // owned by sim_
-    bool runaway_ = false;
     ArrestDetector detector_;
-    std::vector<RunSample> samples_;
-    std::deque<std::pair<double, double>> mu_history_; // (t, mu) over the last mu_window
-    double solid_volume_ = 0;                          // constant: phi = solid_volume_ / V
-    long sample_index_ = 0;
-    bool finished_ = false;
-    double wall_seconds_ = 0;
-    double mu_at_arrest_ = 0, mu_window_used_ = 0;
+    RunProgress progress_;
+    double solid_volume_ = 0; // constant: phi = solid_volume_ / V
     std::function<void(const ArrestRun&)> observer_;
 };
 

@@ -385,20 +385,20 @@ void write_checkpoint(H5::H5File& file, const ArrestRun& run) {
     put_d(g, "detector_t_c", cp.detector.t_c);
     put_d(g, "detector_t_sustained", cp.detector.t_sustained);
     put_d(g, "detector_below_since", cp.detector.below_since);
-    std::vector<double> samples(cp.samples.size() * kSampleWidth);
-    for (std::size_t k = 0; k < cp.samples.size(); ++k)
-        sample_into(cp.samples[k], samples.data() + k * kSampleWidth);
-    put(g, "samples", samples.data(), cp.samples.size(), kSampleWidth);
+    std::vector<double> samples(cp.progress.samples.size() * kSampleWidth);
+    for (std::size_t k = 0; k < cp.progress.samples.size(); ++k)
+        sample_into(cp.progress.samples[k], samples.data() + k * kSampleWidth);
+    put(g, "samples", samples.data(), cp.progress.samples.size(), kSampleWidth);
     std::vector<double> history;
-    for (const auto& [t, mu] : cp.mu_history)
+    for (const auto& [t, mu] : cp.progress.mu_history)
         history.insert(history.end(), {t, mu});
-    put(g, "mu_history", history.data(), cp.mu_history.size(), 2);
-    put_l(g, "sample_index", cp.sample_index);
-    put_l(g, "finished", cp.finished ? 1 : 0);
-    put_l(g, "runaway", cp.runaway ? 1 : 0);
-    put_d(g, "wall_seconds", cp.wall_seconds);
-    put_d(g, "mu_at_arrest", cp.mu_at_arrest);
-    put_d(g, "mu_window_used", cp.mu_window_used);
+    put(g, "mu_history", history.data(), cp.progress.mu_history.size(), 2);
+    put_l(g, "sample_index", cp.progress.sample_index);
+    put_l(g, "finished", cp.progress.finished ? 1 : 0);
+    put_l(g, "runaway", cp.progress.runaway ? 1 : 0);
+    put_d(g, "wall_seconds", cp.progress.wall_seconds);
+    put_d(g, "mu_at_arrest", cp.progress.mu_at_arrest);
+    put_d(g, "mu_window_used", cp.progress.mu_window_used);
 }
 
 } // namespace
@@ -675,16 +675,16 @@ SavedRun read_checkpoint(const std::string& path) {
         cp.detector.below_since = get_d(g, "detector_below_since", path);
         const auto samples = get<double>(g, "samples", kSampleWidth, path);
         for (std::size_t k = 0; k < samples.size() / kSampleWidth; ++k)
-            cp.samples.push_back(sample_from(samples.data() + k * kSampleWidth));
+            cp.progress.samples.push_back(sample_from(samples.data() + k * kSampleWidth));
         const auto history = get<double>(g, "mu_history", 2, path);
         for (std::size_t k = 0; k + 1 < history.size(); k += 2)
-            cp.mu_history.emplace_back(history[k], history[k + 1]);
-        cp.sample_index = get_l(g, "sample_index", path);
-        cp.finished = get_l(g, "finished", path) != 0;
-        cp.runaway = get_l(g, "runaway", path) != 0;
-        cp.wall_seconds = get_d(g, "wall_seconds", path);
-        cp.mu_at_arrest = get_d(g, "mu_at_arrest", path);
-        cp.mu_window_used = get_d(g, "mu_window_used", path);
+            cp.progress.mu_history.emplace_back(history[k], history[k + 1]);
+        cp.progress.sample_index = get_l(g, "sample_index", path);
+        cp.progress.finished = get_l(g, "finished", path) != 0;
+        cp.progress.runaway = get_l(g, "runaway", path) != 0;
+        cp.progress.wall_seconds = get_d(g, "wall_seconds", path);
+        cp.progress.mu_at_arrest = get_d(g, "mu_at_arrest", path);
+        cp.progress.mu_window_used = get_d(g, "mu_window_used", path);
     } catch (const H5::Exception& e) {
         throw InputError(path + ": cannot read the checkpoint: " + e.getDetailMsg());
     }
