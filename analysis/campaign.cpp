@@ -1,5 +1,6 @@
 #include "analysis/campaign.hpp"
 
+#include "analysis/gsl_support.hpp"
 #include "analysis/lognormal.hpp"
 
 #include <algorithm>
@@ -92,8 +93,6 @@ void request_new(std::vector<RunRequest>& out, const std::vector<Group>& groups,
         out.push_back(RunRequest{ratio, first + static_cast<std::uint64_t>(k), t_max, false});
 }
 
-double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
-
 struct FittedPoint {
     CampaignPoint point;
     LognormalFit law;
@@ -141,15 +140,8 @@ DivergenceFit fit_of(const std::vector<CampaignPoint>& pts, double confidence) {
     return fit_divergence(mu, mean, lo, hi, options);
 }
 
-double normal_quantile(double confidence) {
-    // the two-sided normal quantile, by bisection on the CDF
-    double l = 0, h = 10;
-    for (int k = 0; k < 200; ++k) {
-        const double m = 0.5 * (l + h);
-        (2 * normal_cdf(m) - 1 < confidence ? l : h) = m;
-    }
-    return 0.5 * (l + h);
-}
+// The two-sided normal quantile of a confidence level (1.96 at 0.95).
+double two_sided_z(double confidence) { return detail::normal_quantile(0.5 * (1.0 + confidence)); }
 
 // The fitted points up to `up_to`, those whose mean falls past the peak left out (the model
 // rises to mu_c).
@@ -180,7 +172,7 @@ MuCEstimate estimate_from(const std::vector<FittedPoint>& fitted, const Campaign
             double se = e.fit.se_mu_c;
             if (s.inflate_by_chi2)
                 se *= std::sqrt(std::max(1.0, e.fit.reduced_chi2));
-            e.half_width = normal_quantile(s.confidence) * se;
+            e.half_width = two_sided_z(s.confidence) * se;
         }
     }
     return e;
@@ -283,7 +275,7 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
     step.points = estimate.points;
     step.fit = estimate.fit;
     step.half_width = estimate.half_width;
-    const double zq = normal_quantile(s.confidence);
+    const double zq = two_sided_z(s.confidence);
     if (step.half_width >= 0 && step.half_width <= s.target_half_width) {
         step.phase = CampaignPhase::done;
         step.reason = "mu_c = " + fmt(step.fit.mu_c) + " +- " + fmt(step.half_width) +
@@ -305,8 +297,8 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
             const double until = s.extend_factor * r->t_max;
             const double z0 = (std::log(r->t) - p.law.m) / p.law.s;
             const double z1 = (std::log(until) - p.law.m) / p.law.s;
-            const double survive = 1 - normal_cdf(z0);
-            const double chance = survive > 0 ? (normal_cdf(z1) - normal_cdf(z0)) / survive : 0;
+            const double survive = 1 - detail::normal_cdf(z0);
+            const double chance = survive > 0 ? (detail::normal_cdf(z1) - detail::normal_cdf(z0)) / survive : 0;
             if (chance >= s.extend_probability)
                 step.requests.push_back(RunRequest{r->ratio, r->seed, until, true});
         }
