@@ -13,7 +13,10 @@ add_library(flowarrest_sim SHARED
     preparation.cpp
     simulation.cpp
     run_record.cpp
-    trajectory_io.cpp
+    hdf5_support.cpp
+    config_io.cpp
+    checkpoint_io.cpp
+    run_file.cpp
     xyz_dump.cpp
 )
 add_library(flowarrest::sim ALIAS flowarrest_sim)
@@ -24,7 +27,7 @@ target_include_directories(flowarrest_sim PUBLIC
 target_link_libraries(flowarrest_sim
     PUBLIC Eigen3::Eigen
     PRIVATE OpenMP::OpenMP_CXX flowarrest_warnings flowarrest_optimise)
-# HDF5 stays inside trajectory_io.cpp.
+# HDF5 stays inside the run file's units (hdf5_support, config_io, checkpoint_io, run_file).
 target_include_directories(flowarrest_sim SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(flowarrest_sim PRIVATE ${HDF5_DEFINITIONS})
 target_link_libraries(flowarrest_sim PRIVATE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})

@@ -1,5 +1,8 @@
 #pragma once
-// trajectory_io: the run file (HDF5, H5MD conventions). The only unit that includes HDF5.
+// trajectory_io: the run file (HDF5, H5MD conventions), the public face of the four units
+// that include HDF5: sim/run_file.cpp (H5MD, /parameters, /result), sim/checkpoint_io.cpp
+// (/checkpoint), sim/config_io.cpp (the RunConfig in it) and sim/hdf5_support.cpp (checksum,
+// atomic write, typed attributes and datasets).
 //
 //   /h5md                     attrs version = [1, 1]; groups author, creator (name, version)
 //   /particles/all/box        attrs dimension = 3, boundary = periodic x3
@@ -38,8 +41,11 @@ struct SavedRun {
     RunConfig config;
     RunCheckpoint checkpoint;
 };
-// Throws IoError naming the file and the missing or malformed item.
+// Throws InputError naming the file and the missing or malformed item.
 SavedRun read_checkpoint(const std::string& path);
+// A file with only /checkpoint (what read_checkpoint reads); for tests and tools.
+void write_checkpoint_file(const std::string& path, const RunConfig& config,
+                           const RunCheckpoint& checkpoint);
 
 // True when the file starts with the HDF5 signature.
 bool is_hdf5_file(const std::string& path);

@@ -3,6 +3,7 @@
 #include "support/scenes.hpp"
 
 #include "sim/arrest_run.hpp"
+#include "sim/checkpoint_fields.hpp"
 #include "sim/trajectory_io.hpp"
 
 #include <H5Cpp.h>
@@ -14,6 +15,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <type_traits>
 
 using namespace flowarrest::sim;
 
@@ -192,7 +195,7 @@ TEST(Checkpoint, CorruptOrForeignFilesAreIoErrors) {
 // Issue 16: every RunConfig field survives the run file, each set away from its default (a
 // field written as its default, or not at all, would pass unnoticed otherwise). Enums are
 // stored by name. The size check fails when a field is added to RunConfig, SimulationParams,
-// ContactParams or ArrestParams: serialise it (trajectory_io.cpp), add it here, then update
+// ContactParams or ArrestParams: serialise it (sim/run_config_fields.hpp), add it here, then update
 // the size (x86-64, g++).
 TEST(Checkpoint, EveryConfigurationFieldRoundTripsThroughTheRunFile) {
     RunConfig c;
@@ -300,4 +303,121 @@ TEST(Checkpoint, EveryConfigurationFieldRoundTripsThroughTheRunFile) {
     EXPECT_EQ(r.preset, c.preset);
     EXPECT_EQ(sizeof(RunConfig), 368u) << "RunConfig changed: serialise the new field and add it "
                                           "to this test";
+}
+
+namespace {
+
+// Moves every value of a checkpoint field away from what the run produced (k makes each
+// field's change different), keeping the lengths the reader checks against each other.
+template <class T> void perturb(T& v, int k) {
+    using V = std::decay_t<T>;
+    if constexpr (std::is_same_v<V, double>)
+        v += k + 0.25;
+    else if constexpr (std::is_same_v<V, bool>)
+        v = !v;
+    else if constexpr (std::is_integral_v<V>)
+        v += k;
+    else if constexpr (std::is_same_v<V, Mat3>)
+        v(0, 1) += k + 0.5;
+    else if constexpr (std::is_same_v<V, std::vector<RunSample>>) {
+        RunSample extra{};
+        extra.h = extra.cauchy = extra.pk2 = Mat3::Identity();
+        v.push_back(extra);
+        for (auto& e : v) {
+            e.t += k;
+            e.ke_rotational += k;
+            e.pk2(2, 2) += k;
+        }
+    } else if constexpr (std::is_same_v<V, std::deque<std::pair<double, double>>>)
+        v.emplace_back(k, k + 0.5);
+    else
+        for (auto& e : v) {
+            if constexpr (std::is_same_v<typename V::value_type, TangentialSpring>)
+                e.xi[2] += k;
+            else if constexpr (std::is_same_v<typename V::value_type, Vec3>)
+                e[1] += k;
+            else
+                e = static_cast<typename V::value_type>(e + k);
+        }
+}
+
+void text_of(std::ostream& out, double v) { out << std::hexfloat << v << ' '; }
+void text_of(std::ostream& out, const Mat3& m) {
+    for (int a = 0; a < 9; ++a)
+        text_of(out, m.data()[a]);
+}
+void text_of(std::ostream& out, const Vec3& x) {
+    for (int a = 0; a < 3; ++a)
+        text_of(out, x[a]);
+}
+void text_of(std::ostream& out, const TangentialSpring& s) { text_of(out, s.xi); }
+void text_of(std::ostream& out, const std::pair<double, double>& p) {
+    text_of(out, p.first);
+    text_of(out, p.second);
+}
+void text_of(std::ostream& out, const RunSample& s) {
+    for (double v : {s.t, s.gamma_dot, s.volumetric_rate, s.gamma_dot_full, s.phi, s.p, s.tau, s.mu,
+                     s.Z, s.sliding_fraction, s.ke_translational, s.ke_rotational})
+        text_of(out, v);
+    text_of(out, s.h);
+    text_of(out, s.cauchy);
+    text_of(out, s.pk2);
+}
+template <class T> void text_of(std::ostream& out, const T& v) {
+    if constexpr (std::is_integral_v<T>)
+        out << static_cast<long long>(v) << ' ';
+    else
+        for (const auto& e : v)
+            text_of(out, e);
+}
+
+// Field name -> its exact value as text (doubles in hex).
+std::vector<std::pair<std::string, std::string>> fields_of(const RunCheckpoint& cp) {
+    std::vector<std::pair<std::string, std::string>> out;
+    visit_checkpoint_fields(cp, [&](const char* name, const auto& v, Stored) {
+        std::ostringstream text;
+        text_of(text, v);
+        out.emplace_back(name, text.str());
+    });
+    return out;
+}
+
+} // namespace
+
+// Issue 16: every field of the checkpoint list (sim/checkpoint_fields.hpp) survives the file
+// bit for bit, each moved away from what the run produced first (a field not written or not
+// read back would then differ). The size checks fail when a state struct gains a member:
+// add it to the list, then update the sizes (x86-64, g++).
+TEST(Checkpoint, EveryStateFieldRoundTripsThroughTheRunFile) {
+    RunConfig c = small_frictional_run();
+    c.t_max = 40.0;
+    ArrestRun run(c);
+    run.advance([] { return true; }, 1500); // a dense enough state to have contacts
+    const RunCheckpoint original = run.checkpoint();
+    ASSERT_FALSE(original.simulation.springs.empty());
+    RunCheckpoint changed = original;
+    int k = 0;
+    visit_checkpoint_fields(changed, [&](const char*, auto& v, Stored) { perturb(v, ++k); });
+    const auto before = fields_of(original), after = fields_of(changed);
+    ASSERT_EQ(before.size(), after.size());
+    for (std::size_t f = 0; f < before.size(); ++f)
+        EXPECT_NE(before[f].second, after[f].second) << before[f].first << " was not perturbed";
+
+    const auto path = std::filesystem::temp_directory_path() / "flowarrest_state_fields_test.h5";
+    write_checkpoint_file(path.string(), c, changed);
+    const SavedRun back = read_checkpoint(path.string());
+    std::filesystem::remove(path);
+    const auto read = fields_of(back.checkpoint);
+    ASSERT_EQ(read.size(), after.size());
+    for (std::size_t f = 0; f < read.size(); ++f)
+        EXPECT_EQ(read[f].second, after[f].second) << read[f].first << " did not round-trip";
+    EXPECT_EQ(back.config.seed, c.seed);
+
+    EXPECT_EQ(sizeof(Particles), 240u) << "Particles changed: add the field to checkpoint_fields";
+    EXPECT_EQ(sizeof(NeighborState), 296u) << "NeighborState changed: see checkpoint_fields";
+    EXPECT_EQ(sizeof(ForceSums), 112u) << "ForceSums changed: see checkpoint_fields";
+    EXPECT_EQ(sizeof(SimulationState), 872u) << "SimulationState changed: see checkpoint_fields";
+    EXPECT_EQ(sizeof(ArrestDetector::State), 32u) << "detector changed: see checkpoint_fields";
+    EXPECT_EQ(sizeof(RunProgress), 144u) << "RunProgress changed: see checkpoint_fields";
+    EXPECT_EQ(sizeof(RunCheckpoint), 1136u) << "RunCheckpoint changed: see checkpoint_fields";
 }
