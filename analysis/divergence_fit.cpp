@@ -110,52 +110,60 @@ std::string point_message(const char* what, std::size_t i, double value) {
 
 } // namespace
 
-DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double> tbar,
-                             std::span<const double> lo, std::span<const double> hi,
-                             const DivergenceOptions& options) {
-    detail::init_gsl();
-    DivergenceFit fit;
-    fit.residuals = options.residuals;
+namespace {
+
+// The problem in internal coordinates with its bounds, or why the points cannot be fitted.
+struct FitSetup {
+    Problem problem;
+    std::vector<double> lower, upper;
+    bool weighted = false;
+    std::string error; // not empty: the points cannot be fitted, and why
+};
+
+FitSetup set_up_problem(std::span<const double> mu, std::span<const double> tbar,
+                        std::span<const double> lo, std::span<const double> hi,
+                        const DivergenceOptions& options) {
+    FitSetup setup;
     const std::size_t n = mu.size();
     if (tbar.size() != n) {
-        fit.message = "mu and tbar differ in length";
-        return fit;
+        setup.error = "mu and tbar differ in length";
+        return setup;
     }
     if (lo.size() != hi.size() || (!lo.empty() && lo.size() != n)) {
-        fit.message = "tbar_lo and tbar_hi must both be given for every point, or neither";
-        return fit;
+        setup.error = "tbar_lo and tbar_hi must both be given for every point, or neither";
+        return setup;
     }
     const std::size_t p = options.fix_t0 ? 3 : 4;
     if (n < p) {
-        fit.message = "need at least " + std::to_string(p) + " points to fit " + std::to_string(p) +
-                      " parameters (got " + std::to_string(n) + ")";
-        return fit;
+        setup.error = "need at least " + std::to_string(p) + " points to fit " +
+                      std::to_string(p) + " parameters (got " + std::to_string(n) + ")";
+        return setup;
     }
     if (options.fix_t0 && !(std::isfinite(options.t0_value) && options.t0_value >= 0.0)) {
-        fit.message = "fixed t0 must be finite and >= 0";
-        return fit;
+        setup.error = "fixed t0 must be finite and >= 0";
+        return setup;
     }
-    Problem problem;
+    Problem& problem = setup.problem;
     problem.residuals = options.residuals;
     problem.fit_t0 = !options.fix_t0;
     problem.t0_fixed = options.t0_value;
-    fit.weighted = !lo.empty();
+    setup.weighted = !lo.empty();
     const double z = detail::normal_quantile(0.5 + 0.5 * options.confidence);
     for (std::size_t i = 0; i < n; ++i) {
         if (!std::isfinite(mu[i])) {
-            fit.message = point_message("mu", i, mu[i]);
-            return fit;
+            setup.error = point_message("mu", i, mu[i]);
+            return setup;
         }
         if (!(std::isfinite(tbar[i]) && tbar[i] > 0.0)) {
-            fit.message = point_message("tbar", i, tbar[i]) + "; it must be finite and > 0";
-            return fit;
+            setup.error = point_message("tbar", i, tbar[i]) + "; it must be finite and > 0";
+            return setup;
         }
         double sigma = 1.0;
-        if (fit.weighted) {
+        if (setup.weighted) {
             if (!(std::isfinite(lo[i]) && std::isfinite(hi[i]) && lo[i] > 0.0 && lo[i] < hi[i])) {
-                fit.message = point_message("tbar_lo", i, lo[i]) + " and tbar_hi " +
+                setup.error = point_message("tbar_lo", i, lo[i]) + " and tbar_hi " +
                               std::to_string(hi[i]) + ": need 0 < tbar_lo < tbar_hi";
-                return fit;
+                return setup;
             }
             sigma = options.residuals == DivergenceResiduals::relative
                         ? (std::log(hi[i]) - std::log(lo[i])) / (2.0 * z)
@@ -169,13 +177,13 @@ DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double>
     const double mu_min = *std::min_element(mu.begin(), mu.end());
     const double span = mu_max - mu_min;
     if (!(span > 0.0)) {
-        fit.message = "all mu are equal: the divergence point is not determined";
-        return fit;
+        setup.error = "all mu are equal: the divergence point is not determined";
+        return setup;
     }
     const double y_min = *std::min_element(tbar.begin(), tbar.end());
     if (options.fix_t0 && options.t0_value >= y_min) {
-        fit.message = "fixed t0 must be below every tbar";
-        return fit;
+        setup.error = "fixed t0 must be below every tbar";
+        return setup;
     }
     problem.mu_max = mu_max;
     problem.y_min = y_min;
@@ -183,25 +191,43 @@ DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double>
     // Bounds: mu_c - max(mu) in [1e-12 max(1, |max mu|), 100 span], alpha in (0, alpha_max],
     // 0 <= t0 <= min(tbar).
     const double gap_min = 1e-12 * std::max(1.0, std::abs(mu_max));
-    std::vector<double> lower{std::log(gap_min), 1e-8, -700.0};
-    std::vector<double> upper{std::log(100.0 * span), options.alpha_max, 700.0};
+    setup.lower = {std::log(gap_min), 1e-8, -700.0};
+    setup.upper = {std::log(100.0 * span), options.alpha_max, 700.0};
     if (problem.fit_t0) {
-        lower.push_back(0.0);
-        upper.push_back(1.0);
+        setup.lower.push_back(0.0);
+        setup.upper.push_back(1.0);
     }
+    return setup;
+}
 
-    // Start: scan mu_c (log-spaced gaps) and alpha; for each pair the model is linear in
-    // (t0, A): solve that weighted least-squares problem (weights 1/tbar^2 approximate the
-    // relative residuals, 1/sigma^2 are exact for linear ones) and keep the best chi^2.
-    std::vector<double> best(p), x(p);
-    double best_chi2 = std::numeric_limits<double>::max();
+// A point in internal coordinates and its chi^2 (max(): none found).
+struct Candidate {
+    std::vector<double> x;
+    double chi2 = std::numeric_limits<double>::max();
+    void consider(const std::vector<double>& y, double c) {
+        if (c < chi2) {
+            chi2 = c;
+            x = y;
+        }
+    }
+};
+
+// Start: scan mu_c (log-spaced gaps) and alpha; for each pair the model is linear in
+// (t0, A): solve that weighted least-squares problem (weights 1/tbar^2 approximate the
+// relative residuals, 1/sigma^2 are exact for linear ones) and keep the best chi^2.
+Candidate scan_start(const FitSetup& setup, const DivergenceOptions& options) {
+    const Problem& problem = setup.problem;
+    const std::size_t n = problem.mu.size(), p = problem.p();
+    const double span = problem.mu_max - *std::min_element(problem.mu.begin(), problem.mu.end());
+    Candidate best;
+    std::vector<double> x(p);
     for (int g = 0; g < 40; ++g) {
         const double gap = span * std::pow(10.0, -6.0 + 8.0 * g / 39.0);
         for (int a = 0; a < 30; ++a) {
             const double alpha = 0.05 * std::pow(options.alpha_max / 0.05, a / 29.0);
             double s_w = 0, s_u = 0, s_uu = 0, s_y = 0, s_uy = 0;
             for (std::size_t i = 0; i < n; ++i) {
-                const double u = std::pow(mu_max + gap - problem.mu[i], -alpha);
+                const double u = std::pow(problem.mu_max + gap - problem.mu[i], -alpha);
                 const double w = options.residuals == DivergenceResiduals::relative
                                      ? 1.0 / (problem.y[i] * problem.y[i])
                                      : 1.0 / (problem.sigma[i] * problem.sigma[i]);
@@ -216,74 +242,54 @@ DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double>
                 const double det = s_w * s_uu - s_u * s_u;
                 if (!(std::abs(det) > 0.0))
                     continue;
-                t0 = std::clamp((s_uu * s_y - s_u * s_uy) / det, 0.0, 0.999 * y_min);
+                t0 = std::clamp((s_uu * s_y - s_u * s_uy) / det, 0.0, 0.999 * problem.y_min);
             }
             A = (s_uy - t0 * s_u) / s_uu;
             if (!(A > 0.0) || !std::isfinite(A))
                 continue;
             x[0] = std::log(gap);
             x[1] = alpha;
-            x[2] = std::clamp(std::log(A), lower[2], upper[2]);
+            x[2] = std::clamp(std::log(A), setup.lower[2], setup.upper[2]);
             if (problem.fit_t0)
-                x[3] = t0 / y_min;
-            const double c = problem.chi2(x.data());
-            if (c < best_chi2) {
-                best_chi2 = c;
-                best = x;
-            }
+                x[3] = t0 / problem.y_min;
+            best.consider(x, problem.chi2(x.data()));
         }
     }
-    if (options.residuals == DivergenceResiduals::linear) {
-        // Linear residuals weigh the largest tbar by orders of magnitude more than the rest,
-        // which leaves a narrow valley that the scan can miss; the relative fit, whose
-        // landscape is benign, is a second candidate start.
-        DivergenceOptions relative = options;
-        relative.residuals = DivergenceResiduals::relative;
-        const DivergenceFit r = fit_divergence(mu, tbar, lo, hi, relative);
-        if (r.ok()) {
-            x[0] = std::log(r.mu_c - mu_max);
-            x[1] = r.alpha;
-            x[2] = std::log(r.A);
-            if (problem.fit_t0)
-                x[3] = r.t0 / y_min;
-            const double c = problem.chi2(x.data());
-            if (c < best_chi2) {
-                best_chi2 = c;
-                best = x;
-            }
-        }
-    }
-    if (best_chi2 == std::numeric_limits<double>::max()) {
-        fit.status = FitStatus::degenerate;
-        fit.message = "no starting point with A > 0: tbar does not grow towards larger mu";
-        return fit;
-    }
+    return best;
+}
 
-    // Bounded trust region (BOBYQA, Powell 2009).
+// Bounded trust region (BOBYQA, Powell 2009) from the start.
+Candidate trust_region(const FitSetup& setup, const Candidate& start, int& evaluations) {
+    const std::size_t p = setup.problem.p();
     nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(p));
-    opt.set_lower_bounds(lower);
-    opt.set_upper_bounds(upper);
-    opt.set_min_objective(nlopt_objective, &problem);
+    opt.set_lower_bounds(setup.lower);
+    opt.set_upper_bounds(setup.upper);
+    opt.set_min_objective(nlopt_objective, const_cast<Problem*>(&setup.problem));
     opt.set_xtol_rel(1e-12);
     opt.set_ftol_rel(1e-15);
     opt.set_maxeval(20000);
-    std::vector<double> step{0.5, 0.25 * std::max(best[1], 0.1), 0.5};
-    if (problem.fit_t0)
+    std::vector<double> step{0.5, 0.25 * std::max(start.x[1], 0.1), 0.5};
+    if (setup.problem.fit_t0)
         step.push_back(0.1);
     opt.set_initial_step(step);
-    std::vector<double> xb = best;
-    double chi2_b = best_chi2;
+    Candidate result = start;
     try {
-        opt.optimize(xb, chi2_b);
+        opt.optimize(result.x, result.chi2);
     } catch (const nlopt::roundoff_limited&) {
-        // Reached round-off: xb holds the best point found, which the polish refines.
+        // Reached round-off: the point holds the best found, which the polish refines.
     } catch (const std::exception&) { // any other NLopt failure: keep the scanned start
-        xb = best;
-        chi2_b = best_chi2;
+        result = start;
     }
-    fit.evaluations_trust_region = opt.get_numevals();
+    evaluations = opt.get_numevals();
+    return result;
+}
 
-    // Levenberg-Marquardt polish (GSL, trust-region driver with the LM subproblem).
+// Levenberg-Marquardt polish (GSL, trust-region driver with the LM subproblem); keeps the
+// trust-region optimum unless the polish stays inside the bounds and does not worsen chi^2.
+std::vector<double> lm_polish(const FitSetup& setup, const Candidate& from, int& iterations,
+                              std::string& note) {
+    const Problem& problem = setup.problem;
+    const std::size_t n = problem.mu.size(), p = problem.p();
     gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
     params.trs = gsl_multifit_nlinear_trs_lm;
     params.scale = gsl_multifit_nlinear_scale_more;
@@ -295,71 +301,70 @@ DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double>
     fdf.fvv = nullptr;
     fdf.n = n;
     fdf.p = p;
-    fdf.params = &problem;
+    fdf.params = const_cast<Problem*>(&problem);
+    std::vector<double> xb = from.x;
     gsl_vector_view x0 = gsl_vector_view_array(xb.data(), p);
-    std::vector<double> xf = xb;
-    bool polished = false;
-    std::string polish_note;
     if (w && gsl_multifit_nlinear_init(&x0.vector, &fdf, w.get()) == GSL_SUCCESS) {
         int info = 0;
         const int rc =
             gsl_multifit_nlinear_driver(500, 1e-14, 1e-14, 1e-14, nullptr, nullptr, &info, w.get());
-        fit.iterations_lm = static_cast<int>(gsl_multifit_nlinear_niter(w.get()));
+        iterations = static_cast<int>(gsl_multifit_nlinear_niter(w.get()));
         const gsl_vector* xs = gsl_multifit_nlinear_position(w.get());
         std::vector<double> candidate(xs->data, xs->data + p);
         bool inside = true;
         for (std::size_t k = 0; k < p; ++k)
-            inside = inside && candidate[k] >= lower[k] && candidate[k] <= upper[k];
+            inside = inside && candidate[k] >= setup.lower[k] && candidate[k] <= setup.upper[k];
         const double c = problem.chi2(candidate.data());
         if ((rc == GSL_SUCCESS || rc == GSL_EMAXITER || rc == GSL_ENOPROG) && inside &&
-            c <= chi2_b * (1.0 + 1e-12)) {
-            xf = candidate;
-            polished = true;
-        } else if (!inside) {
-            polish_note = "; the LM polish left the bounds, so the trust-region optimum is kept";
+            c <= from.chi2 * (1.0 + 1e-12))
+            return candidate;
+        if (!inside) {
+            note = "; the LM polish left the bounds, so the trust-region optimum is kept";
+            return from.x;
         }
     }
-    if (!polished && polish_note.empty())
-        polish_note = "; the LM polish did not improve";
+    note = "; the LM polish did not improve";
+    return from.x;
+}
 
-    fit.mu_c = problem.mu_c(xf.data());
-    fit.alpha = xf[1];
-    fit.A = std::exp(xf[2]);
-    fit.t0 = problem.t0(xf.data());
-    fit.chi2 = problem.chi2(xf.data());
-    fit.dof = static_cast<int>(n) - static_cast<int>(p);
-    fit.reduced_chi2 = fit.dof > 0 ? fit.chi2 / fit.dof : 0.0;
-
-    // Covariance (J^T J)^-1 at the optimum, scaled by chi^2/dof when the errors' scale is
-    // unknown (no intervals given), as scipy curve_fit with absolute_sigma=False.
-    if (fit.dof > 0) {
-        std::unique_ptr<gsl_matrix, MatrixDeleter> J(gsl_matrix_alloc(n, p));
-        std::unique_ptr<gsl_matrix, MatrixDeleter> cov(gsl_matrix_alloc(p, p));
-        gsl_vector_view xv = gsl_vector_view_array(xf.data(), p);
-        gsl_df(&xv.vector, &problem, J.get());
-        if (gsl_multifit_nlinear_covar(J.get(), 0.0, cov.get()) == GSL_SUCCESS) {
-            const double scale = fit.weighted ? 1.0 : fit.reduced_chi2;
-            double var[4] = {0, 0, 0, 0};
-            bool finite = true;
-            for (std::size_t k = 0; k < p; ++k) {
-                var[k] = gsl_matrix_get(cov.get(), k, k) * scale;
-                finite = finite && std::isfinite(var[k]) && var[k] >= 0.0;
-            }
-            if (finite) {
-                // Back from internal coordinates by the delta method.
-                fit.se_mu_c = (fit.mu_c - mu_max) * std::sqrt(var[0]);
-                fit.se_alpha = std::sqrt(var[1]);
-                fit.se_A = fit.A * std::sqrt(var[2]);
-                fit.se_t0 = problem.fit_t0 ? y_min * std::sqrt(var[3]) : 0.0;
-                fit.std_errors_defined = true;
-            }
-        }
+// Covariance (J^T J)^-1 at the optimum, scaled by chi^2/dof when the errors' scale is
+// unknown (no intervals given), as scipy curve_fit with absolute_sigma=False; back from
+// internal coordinates by the delta method.
+void set_standard_errors(const FitSetup& setup, std::vector<double> xf, DivergenceFit& fit) {
+    const Problem& problem = setup.problem;
+    const std::size_t n = problem.mu.size(), p = problem.p();
+    if (fit.dof <= 0)
+        return;
+    std::unique_ptr<gsl_matrix, MatrixDeleter> J(gsl_matrix_alloc(n, p));
+    std::unique_ptr<gsl_matrix, MatrixDeleter> cov(gsl_matrix_alloc(p, p));
+    gsl_vector_view xv = gsl_vector_view_array(xf.data(), p);
+    gsl_df(&xv.vector, const_cast<Problem*>(&problem), J.get());
+    if (gsl_multifit_nlinear_covar(J.get(), 0.0, cov.get()) != GSL_SUCCESS)
+        return;
+    const double scale = fit.weighted ? 1.0 : fit.reduced_chi2;
+    double var[4] = {0, 0, 0, 0};
+    for (std::size_t k = 0; k < p; ++k) {
+        var[k] = gsl_matrix_get(cov.get(), k, k) * scale;
+        if (!(std::isfinite(var[k]) && var[k] >= 0.0))
+            return;
     }
-    // On a bound of mu_c or alpha, the data do not determine a divergence (t0 = 0 is a
-    // legitimate boundary optimum and is not flagged).
+    fit.se_mu_c = (fit.mu_c - problem.mu_max) * std::sqrt(var[0]);
+    fit.se_alpha = std::sqrt(var[1]);
+    fit.se_A = fit.A * std::sqrt(var[2]);
+    fit.se_t0 = problem.fit_t0 ? problem.y_min * std::sqrt(var[3]) : 0.0;
+    fit.std_errors_defined = true;
+}
+
+// On a bound of mu_c or alpha, the data do not determine a divergence (t0 = 0 is a
+// legitimate boundary optimum and is not flagged).
+void set_verdict(const FitSetup& setup, const std::vector<double>& xf,
+                 const DivergenceOptions& options, const std::string& polish_note,
+                 DivergenceFit& fit) {
     auto near = [](double v, double bound) {
         return std::abs(v - bound) <= 1e-9 * std::max(1.0, std::abs(bound));
     };
+    const auto& lower = setup.lower;
+    const auto& upper = setup.upper;
     const bool at_bound = near(xf[0], lower[0]) || near(xf[0], upper[0]) || near(xf[1], lower[1]) ||
                           near(xf[1], upper[1]);
     std::ostringstream os;
@@ -376,6 +381,57 @@ DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double>
         fit.status = FitStatus::ok;
     }
     fit.message = os.str();
+}
+
+} // namespace
+
+DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double> tbar,
+                             std::span<const double> lo, std::span<const double> hi,
+                             const DivergenceOptions& options) {
+    detail::init_gsl();
+    DivergenceFit fit;
+    fit.residuals = options.residuals;
+    const FitSetup setup = set_up_problem(mu, tbar, lo, hi, options);
+    fit.weighted = setup.weighted;
+    if (!setup.error.empty()) {
+        fit.message = setup.error;
+        return fit;
+    }
+    const Problem& problem = setup.problem;
+    Candidate start = scan_start(setup, options);
+    if (options.residuals == DivergenceResiduals::linear) {
+        // Linear residuals weigh the largest tbar by orders of magnitude more than the rest,
+        // which leaves a narrow valley that the scan can miss; the relative fit, whose
+        // landscape is benign, is a second candidate start.
+        DivergenceOptions relative = options;
+        relative.residuals = DivergenceResiduals::relative;
+        const DivergenceFit r = fit_divergence(mu, tbar, lo, hi, relative);
+        if (r.ok()) {
+            std::vector<double> x{std::log(r.mu_c - problem.mu_max), r.alpha, std::log(r.A)};
+            if (problem.fit_t0)
+                x.push_back(r.t0 / problem.y_min);
+            start.consider(x, problem.chi2(x.data()));
+        }
+    }
+    if (start.chi2 == std::numeric_limits<double>::max()) {
+        fit.status = FitStatus::degenerate;
+        fit.message = "no starting point with A > 0: tbar does not grow towards larger mu";
+        return fit;
+    }
+    const Candidate optimum = trust_region(setup, start, fit.evaluations_trust_region);
+    std::string polish_note;
+    const std::vector<double> xf = lm_polish(setup, optimum, fit.iterations_lm, polish_note);
+
+    const std::size_t n = problem.mu.size(), p = problem.p();
+    fit.mu_c = problem.mu_c(xf.data());
+    fit.alpha = xf[1];
+    fit.A = std::exp(xf[2]);
+    fit.t0 = problem.t0(xf.data());
+    fit.chi2 = problem.chi2(xf.data());
+    fit.dof = static_cast<int>(n) - static_cast<int>(p);
+    fit.reduced_chi2 = fit.dof > 0 ? fit.chi2 / fit.dof : 0.0;
+    set_standard_errors(setup, xf, fit);
+    set_verdict(setup, xf, options, polish_note, fit);
     return fit;
 }
 

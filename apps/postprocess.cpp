@@ -59,28 +59,21 @@ cli::Table load_table(const std::string& path) {
     return t;
 }
 
-int body(int argc, char** argv) {
-    if (argc < 2)
-        throw cli::UsageError("missing SUBCOMMAND (try --help)");
-    const std::string command = argv[1];
-    if (command == "--help" || command == "-h") {
-        std::cout << kUsage;
-        return cli::kExitOk;
-    }
-    if (command == "--version") {
-        std::cout << "postprocess (flowarrest) " << kVersion << "\n";
-        return cli::kExitOk;
-    }
-    const std::set<std::string> known{"lognormal", "compare",  "survival",
-                                      "bootstrap", "ensemble", "powerlaw", "ks", "campaign"};
-    if (!known.count(command))
-        throw cli::UsageError("unknown subcommand '" + command + "'");
-
-    po::options_description common("Options");
+// The option groups, shown in --help in this order.
+struct PostprocessOptions {
+    po::options_description common{"Options"};
+    po::options_description sample{"Sample (lognormal, compare, survival, bootstrap, ks)"};
+    po::options_description fit{"powerlaw"};
+    po::options_description plan{"campaign"};
+};
+void add_options(PostprocessOptions& o) {
+    po::options_description& common = o.common;
+    po::options_description& sample = o.sample;
+    po::options_description& fit = o.fit;
+    po::options_description& plan = o.plan;
     common.add_options()("help,h", "this help")(
         "out,o", po::value<std::string>()->default_value("-"),
         "output file (written atomically), - = stdout")("json", "JSON instead of TSV");
-    po::options_description sample("Sample (lognormal, compare, survival, bootstrap, ks)");
     sample.add_options()("column", po::value<std::string>()->default_value(""),
                          "column of times (default t_c, else t, else the first)")(
         "arrested-column", po::value<std::string>()->default_value(""),
@@ -94,7 +87,6 @@ int body(int argc, char** argv) {
         "resamples", po::value<long>()->default_value(100000),
         "bootstrap: resamples B (paper: 1e5)")("seed", po::value<std::uint64_t>()->default_value(1),
                                                "bootstrap: seed");
-    po::options_description fit("powerlaw");
     fit.add_options()("mu-column", po::value<std::string>()->default_value("mu"),
                       "stress ratio column")(
         "tbar-column", po::value<std::string>()->default_value("tbar"),
@@ -116,7 +108,6 @@ int body(int argc, char** argv) {
         "runs-column", po::value<std::string>()->default_value("n"), "runs per point")(
         "arrested-count-column", po::value<std::string>()->default_value("n_arrested"),
         "arrested runs per point");
-    po::options_description plan("campaign");
     const analysis::CampaignSettings d;
     plan.add_options()("mu-s", po::value<double>(), "friction of the records to plan for")(
         "ratio-lo", po::value<double>()->default_value(d.ratio_lo), "first bracket, low end")(
@@ -133,18 +124,154 @@ int body(int argc, char** argv) {
         "run-t-max", po::value<double>()->default_value(d.t_max), "t_max of new runs")(
         "extend-factor", po::value<double>()->default_value(d.extend_factor),
         "extend censored runs to this multiple of their t_max");
+}
+
+// campaign: the next round of the adaptive campaign (a records file may have no rows yet).
+postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::string& file,
+                                        double confidence, std::ostringstream& comment) {
+    if (!vm.count("mu-s"))
+        throw cli::UsageError("campaign needs --mu-s");
+    analysis::CampaignSettings s;
+    s.ratio_lo = vm["ratio-lo"].as<double>();
+    s.ratio_hi = vm["ratio-hi"].as<double>();
+    s.bracket_seeds = vm["bracket-seeds"].as<int>();
+    s.bracket_width = vm["bracket-width"].as<double>();
+    s.design_seeds = vm["design-seeds"].as<int>();
+    s.seeds_per_step = vm["seeds-per-step"].as<int>();
+    s.target_half_width = vm["target-half-width"].as<double>();
+    s.max_runs = vm["max-runs"].as<long>();
+    s.t_max = vm["run-t-max"].as<double>();
+    s.extend_factor = vm["extend-factor"].as<double>();
+    s.confidence = confidence;
+    const auto problems = s.validate();
+    if (!problems.empty())
+        throw ConfigError("campaign: " + problems.front());
+    std::string log;
+    // A campaign starts from a records file with a header and no rows yet.
+    cli::Table records;
+    records.source = file;
+    {
+        std::ifstream in(file);
+        if (!in)
+            throw InputError(file + ": cannot be read");
+        std::string line;
+        int data_lines = 0;
+        while (std::getline(in, line) && data_lines < 2)
+            if (!line.empty() && line[0] != '#')
+                ++data_lines;
+        if (data_lines >= 2)
+            records = load_table(file);
+    }
+    const auto table = postprocess::campaign_command(records, vm["mu-s"].as<double>(), s, log);
+    std::fprintf(stderr, "postprocess: campaign: %s\n", log.c_str());
+    comment << " mu_s=" << cli::format_number(vm["mu-s"].as<double>());
+    return table;
+}
+
+postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::string& file,
+                                        std::ostringstream& comment) {
+    postprocess::PowerlawColumns columns;
+    columns.mu = vm["mu-column"].as<std::string>();
+    columns.tbar = vm["tbar-column"].as<std::string>();
+    columns.lo = vm["lo-column"].as<std::string>();
+    columns.hi = vm["hi-column"].as<std::string>();
+    columns.group = vm["group-column"].as<std::string>();
+    columns.use_intervals = !vm.count("unweighted");
+    analysis::DivergenceOptions options;
+    const std::string residuals = vm["residuals"].as<std::string>();
+    options.residuals = cli::parse_choice<analysis::DivergenceResiduals>(
+        "residuals", residuals,
+        {{"relative", analysis::DivergenceResiduals::relative},
+         {"linear", analysis::DivergenceResiduals::linear}});
+    if (vm.count("fix-t0")) {
+        options.fix_t0 = true;
+        options.t0_value = vm["fix-t0"].as<double>();
+    }
+    options.confidence = vm["ci-level"].as<double>();
+    columns.runs = vm["runs-column"].as<std::string>();
+    columns.arrested = vm["arrested-count-column"].as<std::string>();
+    postprocess::PowerlawScreen screen;
+    screen.keep_all = vm.count("keep-all") > 0;
+    screen.options.min_arrested_fraction = vm["min-arrested-fraction"].as<double>();
+    if (!(screen.options.min_arrested_fraction >= 0.0 &&
+          screen.options.min_arrested_fraction <= 1.0))
+        throw ConfigError("--min-arrested-fraction must be in [0, 1] (got " +
+                          std::to_string(screen.options.min_arrested_fraction) + ")");
+    const auto table = postprocess::powerlaw_command(load_table(file), columns, options, screen);
+    comment << " residuals=" << residuals;
+    if (screen.keep_all)
+        comment << " keep_all=1";
+    else
+        comment << " min_arrested_fraction=" << screen.options.min_arrested_fraction;
+    return table;
+}
+
+// lognormal, compare, survival, bootstrap and ks: statistics of one sample (ks: two).
+postprocess::OutputTable sample_table(const std::string& command, const po::variables_map& vm,
+                                      const std::vector<std::string>& files,
+                                      const postprocess::BootstrapSettings& boot,
+                                      std::ostringstream& comment) {
+    postprocess::OutputTable table;
+    postprocess::SampleColumns columns;
+    columns.time = vm["column"].as<std::string>();
+    columns.arrested = vm["arrested-column"].as<std::string>();
+    if (vm.count("t-max"))
+        columns.t_max = vm["t-max"].as<double>();
+    const auto s = postprocess::extract_sample(load_table(files[0]), columns);
+    if (command == "ks") {
+        const auto b = postprocess::extract_sample(load_table(files[1]), columns);
+        table = postprocess::ks_command(s, b);
+    } else if (command == "lognormal") {
+        table = postprocess::lognormal_command(s);
+    } else if (command == "compare") {
+        table = postprocess::compare_command(s, vm["x-min"].as<double>());
+    } else if (command == "survival") {
+        analysis::SurvivalOptions options;
+        options.confidence = boot.confidence;
+        options.transform = cli::parse_choice<analysis::BandTransform>(
+            "band", vm["band"].as<std::string>(),
+            {{"loglog", analysis::BandTransform::log_log},
+             {"linear", analysis::BandTransform::linear}});
+        table = postprocess::survival_command(s, options);
+    } else {
+        table = postprocess::bootstrap_command(s, boot);
+        comment << " resamples=" << boot.resamples << " seed=" << boot.seed;
+    }
+    return table;
+}
+
+int body(int argc, char** argv) {
+    if (argc < 2)
+        throw cli::UsageError("missing SUBCOMMAND (try --help)");
+    const std::string command = argv[1];
+    if (command == "--help" || command == "-h") {
+        std::cout << kUsage;
+        return cli::kExitOk;
+    }
+    if (command == "--version") {
+        std::cout << "postprocess (flowarrest) " << kVersion << "\n";
+        return cli::kExitOk;
+    }
+    const std::set<std::string> known{"lognormal", "compare",  "survival",
+                                      "bootstrap", "ensemble", "powerlaw", "ks", "campaign"};
+    if (!known.count(command))
+        throw cli::UsageError("unknown subcommand '" + command + "'");
+
+    PostprocessOptions groups;
+    add_options(groups);
     po::options_description hidden;
     hidden.add_options()("files", po::value<std::vector<std::string>>(), "input files");
     po::positional_options_description positional;
     positional.add("files", -1);
     po::options_description all;
-    all.add(common).add(sample).add(fit).add(plan).add(hidden);
+    all.add(groups.common).add(groups.sample).add(groups.fit).add(groups.plan).add(hidden);
     po::variables_map vm;
     po::store(po::command_line_parser(argc - 1, argv + 1).options(all).positional(positional).run(),
               vm);
     po::notify(vm);
     if (vm.count("help")) {
-        std::cout << kUsage << "\n" << common << "\n" << sample << "\n" << fit << "\n" << plan;
+        std::cout << kUsage << "\n" << groups.common << "\n" << groups.sample << "\n" << groups.fit
+                  << "\n" << groups.plan;
         return cli::kExitOk;
     }
     std::vector<std::string> files = vm.count("files") ? vm["files"].as<std::vector<std::string>>()
@@ -173,42 +300,7 @@ int body(int argc, char** argv) {
         throw ConfigError("--resamples must be >= 2 (got " + std::to_string(boot.resamples) + ")");
 
     if (command == "campaign") {
-        if (!vm.count("mu-s"))
-            throw cli::UsageError("campaign needs --mu-s");
-        analysis::CampaignSettings s;
-        s.ratio_lo = vm["ratio-lo"].as<double>();
-        s.ratio_hi = vm["ratio-hi"].as<double>();
-        s.bracket_seeds = vm["bracket-seeds"].as<int>();
-        s.bracket_width = vm["bracket-width"].as<double>();
-        s.design_seeds = vm["design-seeds"].as<int>();
-        s.seeds_per_step = vm["seeds-per-step"].as<int>();
-        s.target_half_width = vm["target-half-width"].as<double>();
-        s.max_runs = vm["max-runs"].as<long>();
-        s.t_max = vm["run-t-max"].as<double>();
-        s.extend_factor = vm["extend-factor"].as<double>();
-        s.confidence = confidence;
-        const auto problems = s.validate();
-        if (!problems.empty())
-            throw ConfigError("campaign: " + problems.front());
-        std::string log;
-        // A campaign starts from a records file with a header and no rows yet.
-        cli::Table records;
-        records.source = files[0];
-        {
-            std::ifstream in(files[0]);
-            if (!in)
-                throw InputError(files[0] + ": cannot be read");
-            std::string line;
-            int data_lines = 0;
-            while (std::getline(in, line) && data_lines < 2)
-                if (!line.empty() && line[0] != '#')
-                    ++data_lines;
-            if (data_lines >= 2)
-                records = load_table(files[0]);
-        }
-        table = postprocess::campaign_command(records, vm["mu-s"].as<double>(), s, log);
-        std::fprintf(stderr, "postprocess: campaign: %s\n", log.c_str());
-        comment << " mu_s=" << cli::format_number(vm["mu-s"].as<double>());
+        table = campaign_table(vm, files[0], confidence, comment);
     } else if (command == "ensemble") {
         std::vector<cli::Table> tables;
         for (const auto& f : files)
@@ -216,65 +308,9 @@ int body(int argc, char** argv) {
         table = postprocess::ensemble_command(tables, boot);
         comment << " resamples=" << boot.resamples << " seed=" << boot.seed;
     } else if (command == "powerlaw") {
-        postprocess::PowerlawColumns columns;
-        columns.mu = vm["mu-column"].as<std::string>();
-        columns.tbar = vm["tbar-column"].as<std::string>();
-        columns.lo = vm["lo-column"].as<std::string>();
-        columns.hi = vm["hi-column"].as<std::string>();
-        columns.group = vm["group-column"].as<std::string>();
-        columns.use_intervals = !vm.count("unweighted");
-        analysis::DivergenceOptions options;
-        const std::string residuals = vm["residuals"].as<std::string>();
-        options.residuals = cli::parse_choice<analysis::DivergenceResiduals>(
-            "residuals", residuals,
-            {{"relative", analysis::DivergenceResiduals::relative},
-             {"linear", analysis::DivergenceResiduals::linear}});
-        if (vm.count("fix-t0")) {
-            options.fix_t0 = true;
-            options.t0_value = vm["fix-t0"].as<double>();
-        }
-        options.confidence = vm["ci-level"].as<double>();
-        columns.runs = vm["runs-column"].as<std::string>();
-        columns.arrested = vm["arrested-count-column"].as<std::string>();
-        postprocess::PowerlawScreen screen;
-        screen.keep_all = vm.count("keep-all") > 0;
-        screen.options.min_arrested_fraction = vm["min-arrested-fraction"].as<double>();
-        if (!(screen.options.min_arrested_fraction >= 0.0 &&
-              screen.options.min_arrested_fraction <= 1.0))
-            throw ConfigError("--min-arrested-fraction must be in [0, 1] (got " +
-                              std::to_string(screen.options.min_arrested_fraction) + ")");
-        table = postprocess::powerlaw_command(load_table(files[0]), columns, options, screen);
-        comment << " residuals=" << residuals;
-        if (screen.keep_all)
-            comment << " keep_all=1";
-        else
-            comment << " min_arrested_fraction=" << screen.options.min_arrested_fraction;
+        table = powerlaw_table(vm, files[0], comment);
     } else {
-        postprocess::SampleColumns columns;
-        columns.time = vm["column"].as<std::string>();
-        columns.arrested = vm["arrested-column"].as<std::string>();
-        if (vm.count("t-max"))
-            columns.t_max = vm["t-max"].as<double>();
-        const auto s = postprocess::extract_sample(load_table(files[0]), columns);
-        if (command == "ks") {
-            const auto b = postprocess::extract_sample(load_table(files[1]), columns);
-            table = postprocess::ks_command(s, b);
-        } else if (command == "lognormal") {
-            table = postprocess::lognormal_command(s);
-        } else if (command == "compare") {
-            table = postprocess::compare_command(s, vm["x-min"].as<double>());
-        } else if (command == "survival") {
-            analysis::SurvivalOptions options;
-            options.confidence = confidence;
-            options.transform = cli::parse_choice<analysis::BandTransform>(
-                "band", vm["band"].as<std::string>(),
-                {{"loglog", analysis::BandTransform::log_log},
-                 {"linear", analysis::BandTransform::linear}});
-            table = postprocess::survival_command(s, options);
-        } else {
-            table = postprocess::bootstrap_command(s, boot);
-            comment << " resamples=" << boot.resamples << " seed=" << boot.seed;
-        }
+        table = sample_table(command, vm, files, boot, comment);
     }
     const std::string text =
         vm.count("json") ? cli::render_json(table) : cli::render_tsv(table, comment.str());

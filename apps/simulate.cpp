@@ -92,86 +92,66 @@ std::string timeseries_text(const sim::ArrestRun& run) {
     return out;
 }
 
-int body(int argc, char** argv) {
-    cli::SimulateOptions options;
-    options.parse_command_line(argc, argv);
-    if (options.has("help")) {
-        std::cout << "usage: simulate [--scene FILE] [options]\n"
-                     "One run of the paper's protocol; prints one TSV record:\n  "
-                  << sim::record_columns_line()
-                  << "\nt_c is the arrest time, or the end time of a censored run (arrested = 0).\n"
-                     "Exit codes: 0 finished (arrested, censored at t_max, or censored early by a "
-                     "runaway\n"
-                     "flow, with a warning), 2 bad input, 1 blown-up run or\n"
-                     "I/O failure, 3 stopped by SIGINT/SIGTERM after writing a checkpoint.\n\n"
-                  << options.general() << "\n"
-                  << options.model() << "\n"
-                  << cli::presets_help();
-        return cli::kExitOk;
-    }
-    if (options.has("record-columns")) {
-        std::cout << sim::record_columns_line() << "\n";
-        return cli::kExitOk;
-    }
-    if (options.has("version")) {
-        std::cout << "simulate (flowarrest) " << kVersion << "\n";
-        return cli::kExitOk;
-    }
-    if (options.has("scene"))
-        options.add_scene_file(options.values()["scene"].as<std::string>());
-    options.finish();
+void print_help(cli::SimulateOptions& options) {
+    std::cout << "usage: simulate [--scene FILE] [options]\n"
+                 "One run of the paper's protocol; prints one TSV record:\n  "
+              << sim::record_columns_line()
+              << "\nt_c is the arrest time, or the end time of a censored run (arrested = 0).\n"
+                 "Exit codes: 0 finished (arrested, censored at t_max, or censored early by a "
+                 "runaway\n"
+                 "flow, with a warning), 2 bad input, 1 blown-up run or\n"
+                 "I/O failure, 3 stopped by SIGINT/SIGTERM after writing a checkpoint.\n\n"
+              << options.general() << "\n"
+              << options.model() << "\n"
+              << cli::presets_help();
+}
+
+// The run to advance: a new one from the options, or a saved one (--resume) with its own
+// parameters, where only run-control options may be given and t_max may grow.
+struct PreparedRun {
+    std::unique_ptr<sim::ArrestRun> run;
+    std::string out_path; // "" = no run file
+};
+PreparedRun prepare_run(cli::SimulateOptions& options) {
     const po::variables_map& vm = options.values();
     sim::RunConfig& config = options.config();
-    const int threads = vm["threads"].as<int>();
-    if (threads < 1)
-        throw ConfigError("--threads must be >= 1 (got " + std::to_string(threads) + ")");
-    omp_set_num_threads(threads);
-
-    std::unique_ptr<sim::ArrestRun> owned;
-    std::string out_path = vm.count("out") ? vm["out"].as<std::string>() : "";
-    if (vm.count("resume")) {
-        // The saved run's own parameters; only run-control options may be given with it.
-        for (const auto& option : options.model().options()) {
-            const std::string name = option->long_name();
-            const std::set<std::string> allowed{
-                "t-max",    "out",     "timeseries",       "dump",  "header",
-                "progress", "threads", "checkpoint-every", "resume"};
-            if (vm.count(name) && !vm[name].defaulted() && !allowed.count(name))
-                throw ConfigError(
-                    "--" + name +
-                    " cannot be combined with --resume (the run keeps its parameters)");
-        }
-        const std::string path = vm["resume"].as<std::string>();
-        sim::SavedRun saved = sim::read_checkpoint(path);
-        if (!vm["t-max"].defaulted()) {
-            if (!(config.t_max >= saved.config.t_max))
-                throw ConfigError("--t-max with --resume must be >= the run's t_max " +
-                                  cli::format_number(saved.config.t_max));
-            saved.config.t_max = config.t_max;
-        }
-        config = saved.config;
-        owned = std::make_unique<sim::ArrestRun>(config, saved.checkpoint);
-        if (out_path.empty())
-            out_path = path;
-    } else {
+    PreparedRun prepared;
+    prepared.out_path = vm.count("out") ? vm["out"].as<std::string>() : "";
+    if (!vm.count("resume")) {
         throw_if_invalid(config.validate());
         for (const std::string& w : config.warnings())
             std::fprintf(stderr, "simulate: warning: %s\n", w.c_str());
-        owned = std::make_unique<sim::ArrestRun>(config);
+        prepared.run = std::make_unique<sim::ArrestRun>(config);
+        return prepared;
     }
-    sim::ArrestRun& run = *owned;
-    std::unique_ptr<sim::XyzDump> dump;
-    if (vm.count("dump")) {
-        dump = std::make_unique<sim::XyzDump>(vm["dump"].as<std::string>());
-        dump->write_frame(run.simulation());
-        run.set_sample_observer(
-            [&](const sim::ArrestRun& r) { dump->write_frame(r.simulation()); });
+    for (const auto& option : options.model().options()) {
+        const std::string name = option->long_name();
+        const std::set<std::string> allowed{"t-max",    "out",     "timeseries",       "dump",  "header",
+                                            "progress", "threads", "checkpoint-every", "resume"};
+        if (vm.count(name) && !vm[name].defaulted() && !allowed.count(name))
+            throw ConfigError("--" + name +
+                              " cannot be combined with --resume (the run keeps its parameters)");
     }
-    const bool progress = vm.count("progress") || isatty(STDERR_FILENO);
-    const long checkpoint_every = vm["checkpoint-every"].as<long>();
-    if (checkpoint_every < 1)
-        throw ConfigError("--checkpoint-every must be >= 1 (got " +
-                          std::to_string(checkpoint_every) + ")");
+    const std::string path = vm["resume"].as<std::string>();
+    sim::SavedRun saved = sim::read_checkpoint(path);
+    if (!vm["t-max"].defaulted()) {
+        if (!(config.t_max >= saved.config.t_max))
+            throw ConfigError("--t-max with --resume must be >= the run's t_max " +
+                              cli::format_number(saved.config.t_max));
+        saved.config.t_max = config.t_max;
+    }
+    config = saved.config;
+    prepared.run = std::make_unique<sim::ArrestRun>(config, saved.checkpoint);
+    if (prepared.out_path.empty())
+        prepared.out_path = path;
+    return prepared;
+}
+
+// Advances the run to its end or to a signal, writing the run file every checkpoint_every
+// steps and, with progress, a line to stderr every 2 s. Returns run.finished().
+bool advance_with_checkpoints(sim::ArrestRun& run, const std::string& out_path,
+                              long checkpoint_every, bool progress) {
+    const sim::RunConfig& config = run.config();
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     auto last = std::chrono::steady_clock::now();
@@ -200,22 +180,27 @@ int body(int argc, char** argv) {
                      elapsed * (config.t_max - t) / std::max(t, 1e-300));
         return false;
     };
-    run.advance(pause, 1000);
-    if (!run.finished()) {
-        // Interrupted by SIGINT or SIGTERM: save and stop cleanly.
-        if (out_path.empty())
-            throw IoError("interrupted by a signal at step " +
-                          std::to_string(run.simulation().step_count()) +
-                          "; no --out file to checkpoint into");
-        sim::write_run_file(out_path, run, cli::parameter_list(config), kVersion);
-        if (dump)
-            dump->finish(); // the frames up to the interruption
-        std::fprintf(
-            stderr,
-            "simulate: interrupted at step %ld; checkpoint written to %s (resume with --resume)\n",
-            run.simulation().step_count(), out_path.c_str());
-        return kExitInterrupted;
-    }
+    return run.advance(pause, 1000);
+}
+
+// Interrupted by SIGINT or SIGTERM: save and stop cleanly.
+int save_interrupted(sim::ArrestRun& run, const std::string& out_path, sim::XyzDump* dump) {
+    if (out_path.empty())
+        throw IoError("interrupted by a signal at step " +
+                      std::to_string(run.simulation().step_count()) +
+                      "; no --out file to checkpoint into");
+    sim::write_run_file(out_path, run, cli::parameter_list(run.config()), kVersion);
+    if (dump)
+        dump->finish(); // the frames up to the interruption
+    std::fprintf(stderr,
+                 "simulate: interrupted at step %ld; checkpoint written to %s (resume with --resume)\n",
+                 run.simulation().step_count(), out_path.c_str());
+    return kExitInterrupted;
+}
+
+// A finished run: its run file, dump and time series, then the record on stdout.
+int report_finished(const sim::ArrestRun& run, const std::string& out_path, sim::XyzDump* dump,
+                    const po::variables_map& vm) {
     const sim::RunResult r = run.result();
     if (r.runaway)
         std::fprintf(
@@ -224,9 +209,8 @@ int body(int argc, char** argv) {
             "stretched (--runaway-stretch) to continue (PK2 and full Cauchy control have "
             "no steady flow; --control mixed has); recorded as censored at t_c = %.6g < t_max\n",
             r.t_end, r.t_end);
-
     if (!out_path.empty())
-        sim::write_run_file(out_path, run, cli::parameter_list(config), kVersion);
+        sim::write_run_file(out_path, run, cli::parameter_list(run.config()), kVersion);
     if (dump)
         dump->finish();
     if (vm.count("timeseries"))
@@ -237,6 +221,49 @@ int body(int argc, char** argv) {
     out << record_line(sim::make_run_record(run)) << '\n';
     cli::write_output("-", out.str());
     return cli::kExitOk;
+}
+
+int body(int argc, char** argv) {
+    cli::SimulateOptions options;
+    options.parse_command_line(argc, argv);
+    if (options.has("help")) {
+        print_help(options);
+        return cli::kExitOk;
+    }
+    if (options.has("record-columns")) {
+        std::cout << sim::record_columns_line() << "\n";
+        return cli::kExitOk;
+    }
+    if (options.has("version")) {
+        std::cout << "simulate (flowarrest) " << kVersion << "\n";
+        return cli::kExitOk;
+    }
+    if (options.has("scene"))
+        options.add_scene_file(options.values()["scene"].as<std::string>());
+    options.finish();
+    const po::variables_map& vm = options.values();
+    const int threads = vm["threads"].as<int>();
+    if (threads < 1)
+        throw ConfigError("--threads must be >= 1 (got " + std::to_string(threads) + ")");
+    omp_set_num_threads(threads);
+
+    PreparedRun prepared = prepare_run(options);
+    sim::ArrestRun& run = *prepared.run;
+    std::unique_ptr<sim::XyzDump> dump;
+    if (vm.count("dump")) {
+        dump = std::make_unique<sim::XyzDump>(vm["dump"].as<std::string>());
+        dump->write_frame(run.simulation());
+        run.set_sample_observer(
+            [&](const sim::ArrestRun& r) { dump->write_frame(r.simulation()); });
+    }
+    const bool progress = vm.count("progress") || isatty(STDERR_FILENO);
+    const long checkpoint_every = vm["checkpoint-every"].as<long>();
+    if (checkpoint_every < 1)
+        throw ConfigError("--checkpoint-every must be >= 1 (got " +
+                          std::to_string(checkpoint_every) + ")");
+    if (!advance_with_checkpoints(run, prepared.out_path, checkpoint_every, progress))
+        return save_interrupted(run, prepared.out_path, dump.get());
+    return report_finished(run, prepared.out_path, dump.get(), vm);
 }
 
 } // namespace
