@@ -129,7 +129,7 @@ T_EXTEND ?= $(shell awk 'BEGIN {print 2 * $(T_MAX)}')
 JOBS ?= $(shell nproc)
 extend: $(RUNS)
 	@printf '%s\n' $(RUNS) | xargs -P $(JOBS) -I{} sh -c 'f={}; b=$${f%.tsv}; \
-	    if awk -F"\t" "{ exit !(\$$6 == 0 && \$$7 >= \$$8) }" $$f; then \
+	    if bash $(ROOT)/repro/record.sh censored $(BIN) $$f; then \
 	        $(BIN)/simulate --resume $$b.h5 --t-max $(T_EXTEND) --timeseries $$b.series.tsv > $$f.tmp && mv $$f.tmp $$f; \
 	    fi'
 	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) SCALE=$(SCALE) all

@@ -20,7 +20,7 @@ fresh() { [ -s "$1" ] && [ "$1" -nt "$stamp" ] && [ "$1" -nt "$scene" ]; }
 extend_to=""
 if [ "${1:-}" = "--extend" ]; then
     extend_to=${2:?run_one.sh: --extend needs T_MAX}
-    awk -F'\t' -v t="$extend_to" '{ exit !($8 >= t) }' "$tsv" 2> /dev/null && exit 0
+    bash "$(dirname "$0")/record.sh" reached "$bin" "$tsv" "$extend_to" && exit 0
 else
     fresh "$tsv" && exit 0
 fi
