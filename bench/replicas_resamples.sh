@@ -34,7 +34,8 @@ for n in 3 6 12 24; do
         $c["ln_mean_hi"] != "NA" { print ($c["ln_mean_hi"] - $c["ln_mean_lo"]) / (2 * $c["ln_mean"]) }' \
         "$work/ens.tsv" | median)
     fit=$(awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
-        { if ($c["status"] == "ok") printf "%.3f\t%.3f\tok", $c["mu_c"], 1.96 * $c["se_mu_c"];
+        { if ($c["status"] == "ok" && $c["se_mu_c"] != "NA") printf "%.3f\t%.3f\tok", $c["mu_c"], 1.96 * $c["se_mu_c"];
+          else if ($c["status"] == "ok") printf "%.3f\tNA\tno dof", $c["mu_c"];
           else printf "NA\tNA\t%s", $c["status"] }' "$work/fit.tsv")
     printf '%s\t%s\t%.3f\t%s\n' "$n" "$cost" "$width" "${fit:-NA	NA	failed}"
 done
