@@ -132,13 +132,21 @@ void pair_forces_for_rows_reference(const ContactParams& params_in, const Mat3& 
 // mispredicted often). Pass 2 computes the contact forces over that list. Contacts stay in
 // pair order, so every sum is taken in the reference kernel's order: the results are the
 // same bit for bit.
-template <bool kFriction, bool kScatter>
+// What pass 2b does with each contact's force and torque: add them to both particles (one
+// thread), store them per pair for the gather (several threads, the reference kernel), or
+// leave them in the contact arrays for the owners' scatter (several threads, this kernel),
+// noting the contacts whose j lies beyond the rows' owner (`outgoing`).
+enum class Pass2b { scatter, store_pairs, deferred };
+
+template <bool kFriction, Pass2b kMode>
 void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_in,
                                   const ImageShifts& shifts, const PairList& pairs,
                                   std::vector<TangentialSpring>& springs, double dt,
                                   const Particles& pt, Particles& pt_out, ForceScratch& scratch,
                                   std::size_t row_begin, std::size_t row_end,
-                                  ForceSums& block_sums) {
+                                  ForceSums& block_sums, std::size_t owner_end = 0,
+                                  std::vector<std::int32_t>* outgoing = nullptr) {
+    constexpr bool kScatter = kMode == Pass2b::scatter;
     const ContactParams params = params_in;
     const Mat3 L = L_in;
     const bool affine = !L.isZero(0.0);
@@ -171,7 +179,7 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
             touch_r[k] = r_ij;
             touch_r_sq[k] = r_sq;
             k += static_cast<std::size_t>(touching);
-            if constexpr (!kScatter) // the gather masks the untouched pairs' stale entries
+            if constexpr (kMode == Pass2b::store_pairs) // the gather masks stale entries
                 touch_flag[p] = static_cast<std::uint8_t>(touching);
             if constexpr (kFriction) {
                 // Contact lost: erase history. A bit mask, not a select: GCC turns a select
@@ -306,7 +314,7 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
             if constexpr (kScatter) {
                 pt_out.torque[i] -= out_arm[2 * k] * n_cross_ft;
                 pt_out.torque[j] -= out_arm[2 * k + 1] * n_cross_ft;
-            } else {
+            } else if constexpr (kMode == Pass2b::store_pairs) {
                 scratch.pair_torque_i[p] = -out_arm[2 * k] * n_cross_ft;
                 scratch.pair_torque_j[p] = -out_arm[2 * k + 1] * n_cross_ft;
             }
@@ -316,8 +324,10 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
         if constexpr (kScatter) {
             pt_out.force[i] += force;
             pt_out.force[j] -= force;
-        } else {
+        } else if constexpr (kMode == Pass2b::store_pairs) {
             scratch.pair_force[p] = force;
+        } else if (j >= owner_end) {
+            outgoing->push_back(static_cast<std::int32_t>(k));
         }
         sums.virial.noalias() += touch_r[k] * force.transpose();
         sums.potential_energy += out_e[k];
@@ -330,6 +340,28 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
         }
     }
     block_sums = sums;
+    scratch.block_contact_end[row_begin / kRowBlock] = static_cast<std::int64_t>(k_end);
+}
+
+// Adds contact k's force and torque to particle i (its row) or j, with the expressions of
+// pass 2b's scatter, so that the owners' scatter gives the one-thread bits.
+template <bool kFriction>
+void add_contact_to_i(const ForceScratch& s, std::size_t k, std::size_t i, Particles& pt) {
+    if constexpr (kFriction) {
+        const Vec3 n_cross_ft(s.touch_torque[3 * k], s.touch_torque[3 * k + 1],
+                              s.touch_torque[3 * k + 2]);
+        pt.torque[i] -= s.touch_arm[2 * k] * n_cross_ft;
+    }
+    pt.force[i] += Vec3(s.touch_force[3 * k], s.touch_force[3 * k + 1], s.touch_force[3 * k + 2]);
+}
+template <bool kFriction>
+void add_contact_to_j(const ForceScratch& s, std::size_t k, std::size_t j, Particles& pt) {
+    if constexpr (kFriction) {
+        const Vec3 n_cross_ft(s.touch_torque[3 * k], s.touch_torque[3 * k + 1],
+                              s.touch_torque[3 * k + 2]);
+        pt.torque[j] -= s.touch_arm[2 * k + 1] * n_cross_ft;
+    }
+    pt.force[j] -= Vec3(s.touch_force[3 * k], s.touch_force[3 * k + 1], s.touch_force[3 * k + 2]);
 }
 
 template <bool kFriction, bool kScatter>
@@ -339,7 +371,8 @@ void pair_forces_for_rows(ForceKernel kernel, const ContactParams& params, const
                           Particles& pt_out, ForceScratch& scratch, std::size_t row_begin,
                           std::size_t row_end, ForceSums& block_sums) {
     if (kernel == ForceKernel::compact)
-        pair_forces_for_rows_compact<kFriction, kScatter>(params, L, shifts, pairs, springs, dt,
+        pair_forces_for_rows_compact<kFriction, kScatter ? Pass2b::scatter : Pass2b::store_pairs>(
+            params, L, shifts, pairs, springs, dt,
                                                           pt, pt_out, scratch, row_begin,
                                                           row_end, block_sums);
     else
@@ -357,6 +390,84 @@ void add_block(ForceSums& total, const ForceSums& block) {
         total.max_overlap_ratio = block.max_overlap_ratio;
         total.max_overlap_i = block.max_overlap_i;
         total.max_overlap_j = block.max_overlap_j;
+    }
+}
+
+// Blocks [begin, end) of thread t of nt: contiguous, with about n_pairs / nt listed pairs each.
+std::pair<std::int64_t, std::int64_t> balanced_block_range(const PairList& pairs, std::size_t n,
+                                                           std::size_t block_count, int t, int nt) {
+    const auto boundary = [&](int k) -> std::int64_t {
+        if (k >= nt)
+            return static_cast<std::int64_t>(block_count);
+        const double target = static_cast<double>(pairs.size()) * k / nt;
+        std::size_t b = 0;
+        while (b < block_count &&
+               static_cast<double>(pairs.row_start[std::min(n, b * kRowBlock)]) < target)
+            ++b;
+        return static_cast<std::int64_t>(b);
+    };
+    return {boundary(t), boundary(t + 1)};
+}
+
+// The compact kernel on several threads. Pairs are stored under their smaller index, so the
+// contacts of a thread's rows reach only its own particles and those of later threads. Each
+// thread computes its blocks (pass 1, 2a, and 2b's sums and springs), then, after a barrier,
+// adds to its own particles first the earlier threads' contacts that reach them (their
+// `outgoing` lists, in thread and contact order), then its own contacts in contact order:
+// every particle sums the same terms in the same order as the one-thread scatter, and nothing
+// is stored per pair or gathered over the untouched pairs.
+template <bool kFriction>
+void owner_scatter_forces(const ContactParams& params, const Mat3& L, const ImageShifts& shifts,
+                          const PairList& pairs, std::vector<TangentialSpring>& springs,
+                          double dt, double drag, Particles& pt, ForceScratch& scratch) {
+    const std::size_t n = pt.size();
+    const std::size_t block_count = scratch.block_sums.size();
+    scratch.outgoing.resize(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+    {
+        const int t = omp_get_thread_num();
+        const auto [block_begin, block_end] =
+            balanced_block_range(pairs, n, block_count, t, omp_get_num_threads());
+        const std::size_t own_begin = std::min(n, static_cast<std::size_t>(block_begin) * kRowBlock);
+        const std::size_t own_end = std::min(n, static_cast<std::size_t>(block_end) * kRowBlock);
+        for (std::size_t i = own_begin; i < own_end; ++i) {
+            pt.force[i].setZero();
+            pt.torque[i].setZero();
+        }
+        auto& outgoing = scratch.outgoing[static_cast<std::size_t>(t)];
+        outgoing.clear();
+        for (std::int64_t b = block_begin; b < block_end; ++b) {
+            const auto begin = static_cast<std::size_t>(b) * kRowBlock;
+            pair_forces_for_rows_compact<kFriction, Pass2b::deferred>(
+                params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin,
+                std::min(n, begin + kRowBlock), scratch.block_sums[static_cast<std::size_t>(b)],
+                own_end, &outgoing);
+        }
+#pragma omp barrier
+        const std::int32_t* const touch_pair = scratch.touch_pair.data();
+        const std::int32_t* const touch_row = scratch.touch_row.data();
+        const std::int32_t* const pair_j = pairs.j.data();
+        for (int earlier = 0; earlier < t; ++earlier)
+            for (const std::int32_t k : scratch.outgoing[static_cast<std::size_t>(earlier)]) {
+                const auto j = static_cast<std::size_t>(pair_j[touch_pair[k]]);
+                if (j >= own_begin && j < own_end)
+                    add_contact_to_j<kFriction>(scratch, static_cast<std::size_t>(k), j, pt);
+            }
+        for (std::int64_t b = block_begin; b < block_end; ++b) {
+            const auto k_begin = static_cast<std::size_t>(
+                pairs.row_start[static_cast<std::size_t>(b) * kRowBlock]);
+            const auto k_end =
+                static_cast<std::size_t>(scratch.block_contact_end[static_cast<std::size_t>(b)]);
+            for (std::size_t k = k_begin; k < k_end; ++k) {
+                add_contact_to_i<kFriction>(scratch, k, static_cast<std::size_t>(touch_row[k]), pt);
+                const auto j = static_cast<std::size_t>(pair_j[touch_pair[k]]);
+                if (j < own_end)
+                    add_contact_to_j<kFriction>(scratch, k, j, pt);
+            }
+        }
+        if (drag != 0.0)
+            for (std::size_t i = own_begin; i < own_end; ++i)
+                pt.force[i] -= drag * pt.u[i];
     }
 }
 
@@ -392,7 +503,13 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
             scratch.touch_spring.resize(3 * n_pairs);
     }
 
-    if (!parallel) {
+    scratch.block_contact_end.resize(block_count);
+    if (parallel && scratch.kernel == ForceKernel::compact) {
+        if (friction)
+            owner_scatter_forces<true>(params, L, shifts, pairs, springs, dt, drag, pt, scratch);
+        else
+            owner_scatter_forces<false>(params, L, shifts, pairs, springs, dt, drag, pt, scratch);
+    } else if (!parallel) {
         for (std::size_t i = 0; i < n; ++i) {
             pt.force[i].setZero();
             pt.torque[i].setZero();
@@ -418,8 +535,17 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
         }
 #pragma omp parallel
         {
-#pragma omp for schedule(static)
-            for (std::int64_t b = 0; b < static_cast<std::int64_t>(block_count); ++b) {
+            // Each thread takes a contiguous range of blocks holding an equal share of the
+            // pairs, not of the rows: pairs are stored with their lower index, and in the
+            // spatial order the first rows own the pairs across the periodic boundary, so equal
+            // row halves are unequal work (measured: one of two threads idle about 1/6 of the
+            // time). Contiguous, because the gather below reads these results mostly on the
+            // same core (interleaved blocks, schedule(dynamic), were 35% slower). Each block's
+            // results and the order of their reduction do not depend on who computes them.
+            const auto [block_begin, block_end] =
+                balanced_block_range(pairs, n, block_count, omp_get_thread_num(),
+                                     omp_get_num_threads());
+            for (std::int64_t b = block_begin; b < block_end; ++b) {
                 const auto begin = static_cast<std::size_t>(b) * kRowBlock;
                 const auto end = std::min(n, begin + kRowBlock);
                 auto& sums = scratch.block_sums[static_cast<std::size_t>(b)];
@@ -430,6 +556,7 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
                     pair_forces_for_rows<false, false>(scratch.kernel, params, L, shifts, pairs, springs, dt, pt,
                                                        pt, scratch, begin, end, sums);
             }
+#pragma omp barrier // every pair result is stored before any particle gathers
             // Gather in the scatter's order: first the pairs where i is j (by pair index), then
             // i's own row. Each particle gets the same sum, bit for bit, as on one thread. The
             // compact kernel leaves untouched pairs' entries stale and flags them instead of

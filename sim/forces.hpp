@@ -46,6 +46,10 @@ struct ForceScratch {
     std::vector<Vec3> pair_torque_i; // torque on i from this pair
     std::vector<Vec3> pair_torque_j; // torque on j from this pair
     std::vector<ForceSums> block_sums;
+    // The compact kernel on several threads: where each block's contacts end in the contact
+    // arrays, and per thread the contacts whose j belongs to a later thread's rows.
+    std::vector<std::int64_t> block_contact_end;
+    std::vector<std::vector<std::int32_t>> outgoing;
 };
 
 // Contact forces and torques on every particle from x, u, omega and the cell's L.
