@@ -346,7 +346,7 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
 // Adds contact k's force and torque to particle i (its row) or j, with the expressions of
 // pass 2b's scatter, so that the owners' scatter gives the one-thread bits.
 template <bool kFriction>
-void add_contact_to_i(const ForceScratch& s, std::size_t k, std::size_t i, Particles& pt) {
+[[gnu::always_inline]] inline void add_contact_to_i(const ForceScratch& s, std::size_t k, std::size_t i, Particles& pt) {
     if constexpr (kFriction) {
         const Vec3 n_cross_ft(s.touch_torque[3 * k], s.touch_torque[3 * k + 1],
                               s.touch_torque[3 * k + 2]);
@@ -355,7 +355,7 @@ void add_contact_to_i(const ForceScratch& s, std::size_t k, std::size_t i, Parti
     pt.force[i] += Vec3(s.touch_force[3 * k], s.touch_force[3 * k + 1], s.touch_force[3 * k + 2]);
 }
 template <bool kFriction>
-void add_contact_to_j(const ForceScratch& s, std::size_t k, std::size_t j, Particles& pt) {
+[[gnu::always_inline]] inline void add_contact_to_j(const ForceScratch& s, std::size_t k, std::size_t j, Particles& pt) {
     if constexpr (kFriction) {
         const Vec3 n_cross_ft(s.touch_torque[3 * k], s.touch_torque[3 * k + 1],
                               s.touch_torque[3 * k + 2]);
