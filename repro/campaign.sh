@@ -36,7 +36,9 @@ collect() { # every finished record, with the header
         xargs -0 -r cat >> "$dir/runs.tsv.tmp"
     mv "$dir/runs.tsv.tmp" "$dir/runs.tsv"
 }
-round=0
+# A resumed campaign continues the numbering of its log.
+round=$(grep -c '^round ' "$log" 2> /dev/null || true)
+round=${round:-0}
 while :; do
     collect
     # shellcheck disable=SC2086
