@@ -48,6 +48,9 @@ po::options_description model_options(sim::RunConfig& c, std::uint64_t& seed) {
         "torque-arm", po::value<std::string>()->default_value("radius"),
         "radius (LAMMPS) or contact_point")(
         "skin", po::value<double>(&c.sim.skin)->default_value(0.2), "neighbour skin")(
+        "sort-interval", po::value<long>(&c.sim.sort_interval)->default_value(1000),
+        "steps between spatial sorts of the particles (at a list rebuild; 0 = never): cost, "
+        "and the order of summation")(
         "cell-mass-factor", po::value<double>(&c.cell_mass_factor)->default_value(0.3, "0.3"),
         "W of the shear (non-volume) cell modes, in units of N m l^2")(
         "mass-reference-n", po::value<long>(&c.mass_reference_n)->default_value(1000),
