@@ -123,6 +123,7 @@ int main(int argc, char** argv) {
             std::make_unique<PrescribedDeformation>(PrescribedDeformation::isotropic(-rate)));
         sim.set_force_kernel(o.kernel == "compact" ? ForceKernel::compact
                                                    : ForceKernel::reference);
+        sim.set_potential_energy(false); // as a run (and LAMMPS between thermo steps)
         sim.run(compress_steps);
         sim.set_driver(std::make_unique<PrescribedDeformation>(PrescribedDeformation::none()));
         sim.set_drag(0.05);

@@ -142,6 +142,7 @@ ArrestRun::ArrestRun(const RunConfig& config) : config_(config), detector_(confi
     driver_ = driver.get();
     solid_volume_ = solid_volume(p);
     sim_ = std::make_unique<Simulation>(std::move(p), cell, config_.sim, std::move(driver));
+    sim_->set_potential_energy(false); // no observable of a run uses it (model only what is read)
     record_sample();
 }
 
@@ -154,6 +155,7 @@ ArrestRun::ArrestRun(const RunConfig& config, const RunCheckpoint& cp)
     driver_ = driver.get();
     solid_volume_ = solid_volume(cp.simulation.particles);
     sim_ = std::make_unique<Simulation>(cp.simulation, config_.sim, std::move(driver));
+    sim_->set_potential_energy(false);
     detector_.restore(cp.detector);
     progress_ = cp.progress;
     // A censored run given a later t_max continues.

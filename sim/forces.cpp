@@ -138,7 +138,8 @@ void pair_forces_for_rows_reference(const ContactParams& params_in, const Mat3& 
 // noting the contacts whose j lies beyond the rows' owner (`outgoing`).
 enum class Pass2b { scatter, store_pairs, deferred };
 
-template <bool kFriction, Pass2b kMode>
+// kEnergy: sum the elastic energy of the contacts (ForceScratch::potential_energy).
+template <bool kFriction, Pass2b kMode, bool kEnergy>
 void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_in,
                                   const ImageShifts& shifts, const PairList& pairs,
                                   std::vector<TangentialSpring>& springs, double dt,
@@ -237,7 +238,9 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
         }
         const double m_i = mass[i], m_j = mass[j];
         const double m_eff = m_i * m_j / (m_i + m_j);
-        double energy = 0.5 * k_n * delta * delta;
+        double energy = 0.0;
+        if constexpr (kEnergy)
+            energy = 0.5 * k_n * delta * delta;
         const double v_n = (vx * nx + vy * ny) + vz * nz;
         const double f_n = k_n * delta - m_eff * gamma_n * v_n;
         double fx = f_n * nx, fy = f_n * ny, fz = f_n * nz;
@@ -289,12 +292,14 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
             out_arm[2 * q] = arm_i;
             out_arm[2 * q + 1] = arm_j;
             out_slide[q] = sliding ? 1 : 0;
-            energy = energy + 0.5 * k_t * ((sx * sx + sy * sy) + sz * sz);
+            if constexpr (kEnergy)
+                energy = energy + 0.5 * k_t * ((sx * sx + sy * sy) + sz * sz);
         }
         out_f[3 * q] = fx;
         out_f[3 * q + 1] = fy;
         out_f[3 * q + 2] = fz;
-        out_e[q] = energy;
+        if constexpr (kEnergy)
+            out_e[q] = energy;
         out_ratio[q] = delta / radius_sum;
     }
     };
@@ -330,7 +335,8 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
             outgoing->push_back(static_cast<std::int32_t>(k));
         }
         sums.virial.noalias() += touch_r[k] * force.transpose();
-        sums.potential_energy += out_e[k];
+        if constexpr (kEnergy)
+            sums.potential_energy += out_e[k];
         ++sums.contacts;
         const double ratio = out_ratio[k];
         if (ratio > sums.max_overlap_ratio) {
@@ -370,15 +376,21 @@ void pair_forces_for_rows(ForceKernel kernel, const ContactParams& params, const
                           std::vector<TangentialSpring>& springs, double dt, const Particles& pt,
                           Particles& pt_out, ForceScratch& scratch, std::size_t row_begin,
                           std::size_t row_end, ForceSums& block_sums) {
-    if (kernel == ForceKernel::compact)
-        pair_forces_for_rows_compact<kFriction, kScatter ? Pass2b::scatter : Pass2b::store_pairs>(
-            params, L, shifts, pairs, springs, dt,
-                                                          pt, pt_out, scratch, row_begin,
-                                                          row_end, block_sums);
-    else
+    if (kernel == ForceKernel::compact) {
+        constexpr Pass2b kMode = kScatter ? Pass2b::scatter : Pass2b::store_pairs;
+        if (scratch.potential_energy)
+            pair_forces_for_rows_compact<kFriction, kMode, true>(params, L, shifts, pairs, springs,
+                                                                 dt, pt, pt_out, scratch,
+                                                                 row_begin, row_end, block_sums);
+        else
+            pair_forces_for_rows_compact<kFriction, kMode, false>(params, L, shifts, pairs,
+                                                                  springs, dt, pt, pt_out, scratch,
+                                                                  row_begin, row_end, block_sums);
+    } else {
         pair_forces_for_rows_reference<kFriction, kScatter>(params, L, shifts, pairs, springs,
                                                             dt, pt, pt_out, scratch, row_begin,
                                                             row_end, block_sums);
+    }
 }
 
 void add_block(ForceSums& total, const ForceSums& block) {
@@ -438,10 +450,16 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
         outgoing.clear();
         for (std::int64_t b = block_begin; b < block_end; ++b) {
             const auto begin = static_cast<std::size_t>(b) * kRowBlock;
-            pair_forces_for_rows_compact<kFriction, Pass2b::deferred>(
-                params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin,
-                std::min(n, begin + kRowBlock), scratch.block_sums[static_cast<std::size_t>(b)],
-                own_end, &outgoing);
+            auto& sums = scratch.block_sums[static_cast<std::size_t>(b)];
+            const std::size_t end = std::min(n, begin + kRowBlock);
+            if (scratch.potential_energy)
+                pair_forces_for_rows_compact<kFriction, Pass2b::deferred, true>(
+                    params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin, end, sums,
+                    own_end, &outgoing);
+            else
+                pair_forces_for_rows_compact<kFriction, Pass2b::deferred, false>(
+                    params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin, end, sums,
+                    own_end, &outgoing);
         }
 #pragma omp barrier
         const std::int32_t* const touch_pair = scratch.touch_pair.data();

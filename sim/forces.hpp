@@ -33,6 +33,9 @@ enum class ForceKernel { compact, reference };
 // Per-pair results and per-block sums, kept between calls to avoid reallocation.
 struct ForceScratch {
     ForceKernel kernel = ForceKernel::compact;
+    // Sum the contacts' elastic energy into ForceSums::potential_energy (the compact kernel;
+    // off, it stays 0 and the kernel skips it: 2.7% of a step at N = 1e4).
+    bool potential_energy = true;
     // The compact kernel's list of touching pairs: pair index, its row i, r_ij, |r_ij|^2.
     std::vector<std::int32_t> touch_pair, touch_row;
     std::vector<Vec3> touch_r;

@@ -18,16 +18,18 @@ struct Snapshot {
     std::vector<Vec3> s, u, omega, force, torque;
     std::vector<Vec3> springs;
     Mat3 h, virial;
+    double potential_energy = 0;
 };
 
 Snapshot run_sheared(std::uint64_t seed, int threads, ForceKernel kernel = ForceKernel::compact,
-                     double mu_s = 0.5) {
+                     double mu_s = 0.5, bool potential_energy = true) {
     omp_set_num_threads(threads);
     SimulationParams params;
     params.contact.mu_s = mu_s;
     // Above kMinParallelItems, so that every loop really runs on `threads` threads.
     auto sim = flowarrest::testing::make_dense(1500, 0.61, seed, params, 1500);
     sim->set_force_kernel(kernel);
+    sim->set_potential_energy(potential_energy);
     sim->set_driver(
         std::make_unique<PrescribedDeformation>(PrescribedDeformation::simple_shear_xy(0.02)));
     sim->run(1000);
@@ -38,7 +40,8 @@ Snapshot run_sheared(std::uint64_t seed, int threads, ForceKernel kernel = Force
                  sim->particles().torque,
                  {},
                  sim->cell().h(),
-                 sim->force_sums().virial};
+                 sim->force_sums().virial,
+                 sim->force_sums().potential_energy};
     for (const auto& sp : sim->springs())
         out.springs.push_back(sp.xi);
     omp_set_num_threads(omp_get_num_procs());
@@ -126,4 +129,17 @@ TEST(Determinism, CompactKernelGivesTheReferenceKernelsBitsInTheDefaultCell) {
     EXPECT_TRUE(bit_identical(reference.particles.torque, compact.particles.torque));
     EXPECT_TRUE(bit_identical(reference.particles.s, compact.particles.s));
     EXPECT_GT(reference.contacts, 0);
+}
+
+// Issue 11: a run sums the contacts' energy only when asked (ArrestRun never is); leaving it
+// out changes no other bit, on one thread and on two.
+TEST(Determinism, LeavingOutThePotentialEnergyChangesNoOtherBit) {
+    for (const int threads : {1, 2}) {
+        SCOPED_TRACE("threads " + std::to_string(threads));
+        const Snapshot on = run_sheared(55, threads, ForceKernel::compact, 0.5, true);
+        const Snapshot off = run_sheared(55, threads, ForceKernel::compact, 0.5, false);
+        expect_identical(on, off);
+        EXPECT_GT(on.potential_energy, 0.0);
+        EXPECT_EQ(off.potential_energy, 0.0);
+    }
 }
