@@ -150,6 +150,10 @@ slurm-status:
 	@bash $(ROOT)/repro/slurm.sh status $(SCALE) $(OUT) $(BIN)
 print-runs:
 	@printf '%s\n' $(RUNS)
+# One line per friction: its name and mu_s (repro/tables_from_records.sh).
+.PHONY: print-frictions
+print-frictions:
+	@$(foreach f,$(FRICTIONS),printf '%s %s\n' $(f) $(MU_S_$(f));)
 
 clean:
 	rm -rf $(OUT)
