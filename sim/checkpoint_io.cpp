@@ -162,14 +162,8 @@ void write_checkpoint_file(const std::string& path, const RunConfig& config,
 }
 
 SavedRun read_checkpoint(const std::string& path) {
-    H5::Exception::dontPrint();
-    hdf5::verify_file(path);
     SavedRun saved;
-    try {
-        H5::H5File file(path, H5F_ACC_RDONLY);
-        if (!file.nameExists("/checkpoint"))
-            throw InputError(path + ": no /checkpoint group (not a simulate run file)");
-        H5::Group g = file.openGroup("/checkpoint");
+    hdf5::read_group(path, "/checkpoint", "read the checkpoint", [&](const H5::Group& g) {
         saved.config = read_config(g.openGroup("config"), path);
         const std::string what = path + ": checkpoint";
         visit_checkpoint_fields(saved.checkpoint, [&](const char* name, auto& v, Stored stored) {
@@ -178,9 +172,7 @@ SavedRun read_checkpoint(const std::string& path) {
             read_field(g, name, v, what);
         });
         check_consistency(saved.checkpoint, path);
-    } catch (const H5::Exception& e) {
-        throw InputError(path + ": cannot read the checkpoint: " + e.getDetailMsg());
-    }
+    });
     return saved;
 }
 

@@ -132,6 +132,20 @@ void verify_file(const std::string& path) {
         throw InputError(path + ": damaged or truncated (checksum mismatch)");
 }
 
+void read_group(const std::string& path, const std::string& name, const std::string& doing,
+                const std::function<void(const H5::Group&)>& read) {
+    H5::Exception::dontPrint();
+    verify_file(path);
+    try {
+        H5::H5File file(path, H5F_ACC_RDONLY);
+        if (!file.nameExists(name))
+            throw InputError(path + ": no " + name + " group (not a simulate run file)");
+        read(file.openGroup(name));
+    } catch (const H5::Exception& e) {
+        throw InputError(path + ": cannot " + doing + ": " + e.getDetailMsg());
+    }
+}
+
 bool is_hdf5(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     char head[kUserBlock + 8] = {};

@@ -26,6 +26,12 @@ void write_file(const std::string& path, const std::function<void(H5::H5File&)>&
 // written before the checksum existed (HDF5 signature at byte 0) pass unchecked.
 void verify_file(const std::string& path);
 
+// Checks path (verify_file), opens its group `name` ("/checkpoint") and calls read(group).
+// Throws InputError: "<path>: no <name> group (not a simulate run file)", or for any HDF5
+// failure inside, "<path>: cannot <doing>: <HDF5's message>".
+void read_group(const std::string& path, const std::string& name, const std::string& doing,
+                const std::function<void(const H5::Group&)>& read);
+
 // True when the file starts with the HDF5 signature (at byte 0 or after our user block).
 bool is_hdf5(const std::string& path);
 

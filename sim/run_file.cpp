@@ -145,14 +145,8 @@ void write_run_file(const std::string& path, const ArrestRun& run, const Paramet
 bool is_hdf5_file(const std::string& path) { return hdf5::is_hdf5(path); }
 
 RunRecord read_run_record(const std::string& path) {
-    H5::Exception::dontPrint();
-    hdf5::verify_file(path);
     RunRecord r;
-    try {
-        H5::H5File file(path, H5F_ACC_RDONLY);
-        if (!file.nameExists("/result"))
-            throw InputError(path + ": no /result group (not a simulate run file)");
-        H5::Group res = file.openGroup("/result");
+    hdf5::read_group(path, "/result", "read as a simulate run file", [&](const H5::Group& res) {
         const std::string what = path + ": /result";
         visit_record_fields(r, [&](RecordFieldName name, auto& v) {
             using T = std::decay_t<decltype(v)>;
@@ -163,9 +157,7 @@ RunRecord read_run_record(const std::string& path) {
             else
                 v = static_cast<T>(hdf5::get_l(res, name.attribute, what));
         });
-    } catch (const H5::Exception& e) {
-        throw InputError(path + ": cannot read as a simulate run file: " + e.getDetailMsg());
-    }
+    });
     return r;
 }
 
