@@ -35,15 +35,17 @@ std::vector<std::string> CampaignSettings::validate() const {
     check(bracket_seeds >= 1 && design_seeds >= 2 && seeds_per_step >= 1,
           "seeds per ratio must be >= 1 (design >= 2)");
     check(bracket_width > 0, "bracket_width must be > 0");
-    check(!design.empty() && std::all_of(design.begin(), design.end(),
-                                         [](double f) { return f > 0 && f <= 1; }),
+    check(!design.empty() &&
+              std::all_of(design.begin(), design.end(), [](double f) { return f > 0 && f <= 1; }),
           "design fractions must be in (0, 1]");
     check(target_half_width > 0, "target_half_width must be > 0");
     check(confidence > 0 && confidence < 1, "confidence must be in (0, 1)");
     check(max_runs >= 1, "max_runs must be >= 1");
     check(extend_factor > 1, "extend_factor must be > 1");
-    check(extend_probability > 0 && extend_probability <= 1, "extend_probability must be in (0, 1]");
+    check(extend_probability > 0 && extend_probability <= 1,
+          "extend_probability must be in (0, 1]");
     check(t_max > 0 && std::isfinite(t_max), "t_max must be > 0");
+    check(max_t_max >= t_max && std::isfinite(max_t_max), "max_t_max must be >= t_max");
     return problems;
 }
 
@@ -54,11 +56,15 @@ struct Group {
     std::vector<const CampaignRun*> runs;
     long arrested = 0;
     std::uint64_t max_seed = 0;
-    double fraction() const { return static_cast<double>(arrested) / static_cast<double>(runs.size()); }
+    double fraction() const {
+        return static_cast<double>(arrested) / static_cast<double>(runs.size());
+    }
 };
 
 // Ratios closer than this (relative) are the same ratio.
-bool same_ratio(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b)); }
+bool same_ratio(double a, double b) {
+    return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b));
+}
 
 std::vector<Group> group_by_ratio(std::span<const CampaignRun> runs) {
     std::vector<Group> groups;
@@ -73,7 +79,8 @@ std::vector<Group> group_by_ratio(std::span<const CampaignRun> runs) {
         g->arrested += r.arrested ? 1 : 0;
         g->max_seed = std::max(g->max_seed, r.seed);
     }
-    std::sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) { return a.ratio < b.ratio; });
+    std::sort(groups.begin(), groups.end(),
+              [](const Group& a, const Group& b) { return a.ratio < b.ratio; });
     return groups;
 }
 
@@ -99,7 +106,8 @@ struct FittedPoint {
     const Group* group = nullptr;
 };
 
-std::vector<FittedPoint> fit_points(const std::vector<Group>& groups, double up_to, double confidence) {
+std::vector<FittedPoint> fit_points(const std::vector<Group>& groups, double up_to,
+                                    double confidence) {
     std::vector<FittedPoint> out;
     for (const Group& g : groups) {
         if (g.ratio > up_to * (1 + 1e-12) || g.arrested == 0)
@@ -118,8 +126,8 @@ std::vector<FittedPoint> fit_points(const std::vector<Group>& groups, double up_
         if (!law.ok() || !mean.ok)
             continue;
         FittedPoint p;
-        p.point = {g.ratio, mu_sum / static_cast<double>(g.arrested), mean.estimate, mean.low, mean.high,
-                   static_cast<long>(g.runs.size()), g.arrested};
+        p.point = {g.ratio,   mu_sum / static_cast<double>(g.arrested), mean.estimate, mean.low,
+                   mean.high, static_cast<long>(g.runs.size()),         g.arrested};
         p.law = law;
         p.group = &g;
         out.push_back(p);
@@ -127,17 +135,24 @@ std::vector<FittedPoint> fit_points(const std::vector<Group>& groups, double up_
     return out;
 }
 
-DivergenceFit fit_of(const std::vector<CampaignPoint>& pts, double confidence) {
+struct FitInput {
     std::vector<double> mu, mean, lo, hi;
-    for (const auto& p : pts) {
-        mu.push_back(p.mu);
-        mean.push_back(p.mean);
-        lo.push_back(p.lo);
-        hi.push_back(p.hi);
-    }
     DivergenceOptions options;
-    options.confidence = confidence;
-    return fit_divergence(mu, mean, lo, hi, options);
+};
+FitInput fit_input(const std::vector<CampaignPoint>& pts, double confidence) {
+    FitInput in;
+    for (const auto& p : pts) {
+        in.mu.push_back(p.mu);
+        in.mean.push_back(p.mean);
+        in.lo.push_back(p.lo);
+        in.hi.push_back(p.hi);
+    }
+    in.options.confidence = confidence;
+    return in;
+}
+DivergenceFit fit_of(const std::vector<CampaignPoint>& pts, double confidence) {
+    const FitInput in = fit_input(pts, confidence);
+    return fit_divergence(in.mu, in.mean, in.lo, in.hi, in.options);
 }
 
 // The two-sided normal quantile of a confidence level (1.96 at 0.95).
@@ -169,13 +184,71 @@ MuCEstimate estimate_from(const std::vector<FittedPoint>& fitted, const Campaign
     if (e.points.size() >= 5) {
         e.fit = fit_of(e.points, s.confidence);
         if (e.fit.ok() && e.fit.std_errors_defined) {
-            double se = e.fit.se_mu_c;
-            if (s.inflate_by_chi2)
-                se *= std::sqrt(std::max(1.0, e.fit.reduced_chi2));
-            e.half_width = two_sided_z(s.confidence) * se;
+            const double inflation = s.inflate_by_chi2 ? std::max(1.0, e.fit.reduced_chi2) : 1.0;
+            const double z = two_sided_z(s.confidence);
+            if (s.profile_interval) {
+                const FitInput in = fit_input(e.points, s.confidence);
+                const MuCProfile profile = profile_mu_c(in.mu, in.mean, in.lo, in.hi, e.fit,
+                                                        z * z * inflation, in.options);
+                if (profile.ok() && !profile.high_open) {
+                    e.low = profile.low;
+                    e.high = profile.high;
+                    e.half_width = 0.5 * (profile.high - profile.low);
+                }
+            } else {
+                e.half_width = z * e.fit.se_mu_c * std::sqrt(inflation);
+                e.low = e.fit.mu_c - e.half_width;
+                e.high = e.fit.mu_c + e.half_width;
+            }
         }
     }
     return e;
+}
+
+// The design ratios below a bracket's lower end a: f a for each fraction f, or instead the
+// ratio already run nearest to f a (at or below a, not taken by another fraction) when it
+// lies within half the distance to the neighbouring fractions' ratios -- so that when a moves
+// up (after extensions), the ratios run for the old a stay the design and only a fraction
+// with no ratio near it gets a new one.
+std::vector<double> design_ratios(const std::vector<Group>& groups, double a,
+                                  std::vector<double> fractions) {
+    std::sort(fractions.begin(), fractions.end(), std::greater<>());
+    fractions.erase(std::unique(fractions.begin(), fractions.end()), fractions.end());
+    std::vector<double> target;
+    for (double f : fractions)
+        target.push_back(f == 1.0 ? a : std::round(f * a * 1e4) / 1e4);
+    std::vector<bool> taken(groups.size(), false);
+    std::vector<double> out;
+    for (std::size_t k = 0; k < target.size(); ++k) {
+        double half_gap = INFINITY;
+        if (k > 0)
+            half_gap = std::min(half_gap, 0.5 * (target[k - 1] - target[k]));
+        if (k + 1 < target.size())
+            half_gap = std::min(half_gap, 0.5 * (target[k] - target[k + 1]));
+        std::size_t best = groups.size();
+        for (std::size_t g = 0; g < groups.size(); ++g) {
+            const double d = std::fabs(groups[g].ratio - target[k]);
+            if (taken[g] || groups[g].ratio > a * (1 + 1e-12) || (d >= half_gap && d > 0))
+                continue;
+            if (best == groups.size() || d < std::fabs(groups[best].ratio - target[k]))
+                best = g;
+        }
+        if (best < groups.size()) {
+            taken[best] = true;
+            out.push_back(groups[best].ratio);
+        } else {
+            out.push_back(target[k]);
+        }
+    }
+    return out;
+}
+
+// The chance that a run still flowing at t arrests by `until`, under a log-normal (m, s) of t_c.
+double arrest_chance(double m, double s, double t, double until) {
+    const double z0 = (std::log(t) - m) / s;
+    const double z1 = (std::log(until) - m) / s;
+    const double survive = 1 - detail::normal_cdf(z0);
+    return survive > 0 ? (detail::normal_cdf(z1) - detail::normal_cdf(z0)) / survive : 0;
 }
 
 std::string fmt(double v) {
@@ -198,15 +271,20 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
     const std::vector<Group> groups = group_by_ratio(runs);
     const long started = static_cast<long>(runs.size());
     const bool budget_spent = started >= s.max_runs;
+    // New runs reach as far as any run has (extensions lengthen the campaign's horizon).
+    double horizon = s.t_max;
+    for (const CampaignRun& r : runs)
+        horizon = std::max(horizon, r.t_max);
+    horizon = std::min(horizon, s.max_t_max);
 
     // 1. Bracket.
     const Group* lo = find_group(groups, s.ratio_lo);
     const Group* hi = find_group(groups, s.ratio_hi);
     if (!budget_spent && (!lo || !hi)) {
         if (!lo)
-            request_new(step.requests, groups, s.ratio_lo, s.bracket_seeds, s.t_max);
+            request_new(step.requests, groups, s.ratio_lo, s.bracket_seeds, horizon);
         if (!hi)
-            request_new(step.requests, groups, s.ratio_hi, s.bracket_seeds, s.t_max);
+            request_new(step.requests, groups, s.ratio_hi, s.bracket_seeds, horizon);
         step.reason = "the first bracket: " + fmt(s.ratio_lo) + " and " + fmt(s.ratio_hi);
         return step;
     }
@@ -230,18 +308,19 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
     step.bracket_hi = b;
     if (!budget_spent) {
         if (a < 0) {
-            request_new(step.requests, groups, groups.front().ratio / 2, s.bracket_seeds, s.t_max);
-            step.reason = "no arrests at the lowest ratio " + fmt(groups.front().ratio) + ": halving it";
+            request_new(step.requests, groups, groups.front().ratio / 2, s.bracket_seeds, horizon);
+            step.reason =
+                "no arrests at the lowest ratio " + fmt(groups.front().ratio) + ": halving it";
             return step;
         }
         if (b < 0) {
-            request_new(step.requests, groups, groups.back().ratio * 1.5, s.bracket_seeds, s.t_max);
+            request_new(step.requests, groups, groups.back().ratio * 1.5, s.bracket_seeds, horizon);
             step.reason = "most runs arrested at the highest ratio " + fmt(groups.back().ratio) +
                           ": raising it by half";
             return step;
         }
         if (b - a > s.bracket_width) {
-            request_new(step.requests, groups, 0.5 * (a + b), s.bracket_seeds, s.t_max);
+            request_new(step.requests, groups, 0.5 * (a + b), s.bracket_seeds, horizon);
             step.reason = "bisecting the bracket [" + fmt(a) + ", " + fmt(b) + "]";
             return step;
         }
@@ -255,12 +334,11 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
     // 2. Design: the fit ratios below a.
     step.phase = CampaignPhase::design;
     if (!budget_spent) {
-        for (double f : s.design) {
-            const double ratio = f == 1.0 ? a : std::round(f * a * 1e4) / 1e4;
+        for (double ratio : design_ratios(groups, a, s.design)) {
             const Group* g = find_group(groups, ratio);
             const int have = g ? static_cast<int>(g->runs.size()) : 0;
             if (have < s.design_seeds)
-                request_new(step.requests, groups, ratio, s.design_seeds - have, s.t_max);
+                request_new(step.requests, groups, ratio, s.design_seeds - have, horizon);
         }
         if (!step.requests.empty()) {
             step.reason = "bracket [" + fmt(a) + ", " + fmt(b) + "]: the fit ratios below it";
@@ -275,17 +353,21 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
     step.points = estimate.points;
     step.fit = estimate.fit;
     step.half_width = estimate.half_width;
+    step.low = estimate.low;
+    step.high = estimate.high;
     const double zq = two_sided_z(s.confidence);
     if (step.half_width >= 0 && step.half_width <= s.target_half_width) {
         step.phase = CampaignPhase::done;
-        step.reason = "mu_c = " + fmt(step.fit.mu_c) + " +- " + fmt(step.half_width) +
-                      " is within the target half-width " + fmt(s.target_half_width);
+        step.reason = "mu_c = " + fmt(step.fit.mu_c) + " [" + fmt(step.low) + ", " +
+                      fmt(step.high) + "]: its half-width " + fmt(step.half_width) +
+                      " is within the target " + fmt(s.target_half_width);
         return step;
     }
     if (budget_spent) {
         step.phase = CampaignPhase::done;
         step.reason = "budget of " + std::to_string(s.max_runs) + " runs spent" +
-                      (step.half_width >= 0 ? ": mu_c = " + fmt(step.fit.mu_c) + " +- " + fmt(step.half_width)
+                      (step.half_width >= 0 ? ": mu_c = " + fmt(step.fit.mu_c) + " [" +
+                                                  fmt(step.low) + ", " + fmt(step.high) + "]"
                                             : ": mu_c not determined");
         return step;
     }
@@ -294,27 +376,57 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
         for (const CampaignRun* r : p.group->runs) {
             if (r->arrested)
                 continue;
-            const double until = s.extend_factor * r->t_max;
-            const double z0 = (std::log(r->t) - p.law.m) / p.law.s;
-            const double z1 = (std::log(until) - p.law.m) / p.law.s;
-            const double survive = 1 - detail::normal_cdf(z0);
-            const double chance = survive > 0 ? (detail::normal_cdf(z1) - detail::normal_cdf(z0)) / survive : 0;
-            if (chance >= s.extend_probability)
+            const double until = std::min(s.extend_factor * r->t_max, s.max_t_max);
+            if (until > r->t_max &&
+                arrest_chance(p.law.m, p.law.s, r->t, until) >= s.extend_probability)
                 step.requests.push_back(RunRequest{r->ratio, r->seed, until, true});
         }
     if (!step.requests.empty()) {
-        step.reason = "extending " + std::to_string(step.requests.size()) +
-                      " censored runs likely to arrest (log-normal chance >= " +
-                      fmt(s.extend_probability) + ")";
+        step.reason =
+            "extending " + std::to_string(step.requests.size()) +
+            " censored runs likely to arrest (log-normal chance >= " + fmt(s.extend_probability) +
+            ")";
         return step;
+    }
+    // The runs at b, all or mostly censored: where the divergence shows. Extended when the fit
+    // cannot say where mu_c is, or when it puts b below mu_c and its law (the power law's mean
+    // at b, the top point's spread and offset of measured mu from ratio) gives them the chance.
+    const Group* upper = find_group(groups, b);
+    if (upper && !fitted.empty()) {
+        const FittedPoint& top = fitted.back();
+        const double mu_b = b + (top.point.mu - top.point.ratio);
+        const bool fitted_mu_c = step.half_width >= 0;
+        const bool below = fitted_mu_c && mu_b < step.fit.mu_c;
+        double m_b = 0;
+        if (below) {
+            const double mean_b =
+                step.fit.t0 + step.fit.A * std::pow(step.fit.mu_c - mu_b, -step.fit.alpha);
+            m_b = std::log(mean_b) - 0.5 * top.law.s * top.law.s;
+        }
+        if (!fitted_mu_c || below)
+            for (const CampaignRun* r : upper->runs) {
+                const double until = std::min(s.extend_factor * r->t_max, s.max_t_max);
+                if (r->arrested || until <= r->t_max)
+                    continue;
+                if (!fitted_mu_c ||
+                    arrest_chance(m_b, top.law.s, r->t, until) >= s.extend_probability)
+                    step.requests.push_back(RunRequest{r->ratio, r->seed, until, true});
+            }
+        if (!step.requests.empty()) {
+            step.reason =
+                "extending the " + std::to_string(step.requests.size()) +
+                " censored runs at b = " + fmt(b) + " to " + fmt(step.requests.front().t_max) +
+                (fitted_mu_c ? ": the fit puts b below mu_c" : ": the fit does not determine mu_c");
+            return step;
+        }
     }
     if (step.half_width < 0) {
         // No usable fit yet: more seeds nearest mu_c, where the divergence shows.
         const std::size_t n = step.points.size();
         for (std::size_t k = n >= 2 ? n - 2 : 0; k < n; ++k)
-            request_new(step.requests, groups, step.points[k].ratio, s.seeds_per_step, s.t_max);
+            request_new(step.requests, groups, step.points[k].ratio, s.seeds_per_step, horizon);
         if (step.requests.empty())
-            request_new(step.requests, groups, a, s.seeds_per_step, s.t_max);
+            request_new(step.requests, groups, a, s.seeds_per_step, horizon);
         step.reason = "the fit does not determine mu_c yet (" + std::to_string(n) +
                       " points): more seeds at the top ratios";
         return step;
@@ -342,9 +454,9 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
             best = k;
         }
     }
-    request_new(step.requests, groups, step.points[best].ratio, s.seeds_per_step, s.t_max);
-    step.reason = "mu_c = " + fmt(step.fit.mu_c) + " +- " + fmt(step.half_width) + ": " +
-                  std::to_string(s.seeds_per_step) + " seeds at ratio " +
+    request_new(step.requests, groups, step.points[best].ratio, s.seeds_per_step, horizon);
+    step.reason = "mu_c = " + fmt(step.fit.mu_c) + " [" + fmt(step.low) + ", " + fmt(step.high) +
+                  "]: " + std::to_string(s.seeds_per_step) + " seeds at ratio " +
                   fmt(step.points[best].ratio) + ", where they shrink the interval most";
     return step;
 }

@@ -5,11 +5,17 @@
 //  1. bracket: bisection on "did most runs arrest by t_max" between two ratios, a few seeds
 //     per ratio, until the bracket [a, b] (a arrests, b does not) is narrower than a width;
 //  2. design: the fit ratios below a (fractions of a, a itself included), a few seeds each;
+//     when a later moves up, the ratios already run are kept and only a fraction with no
+//     ratio near it gets a new one;
 //  3. refine: fit t_mean - t0 = A (mu_c - mu)^-alpha to the censored log-normal means and add
 //     seeds where they shrink the interval of mu_c most (each point's mean moved by its error,
 //     refitted: the shift of mu_c squared, times the share of variance new seeds remove), or
-//     extend censored runs the log-normal says will probably arrest soon, until the interval's
-//     half-width is below the target or the budget is spent.
+//     extend censored runs the log-normal says will probably arrest soon -- those of the fitted
+//     ratios, and those at b when the fit is undetermined or predicts b below mu_c (the
+//     divergence shows past a, where runs are censored) -- until the interval's half-width is
+//     below the target or the budget is spent. New runs get the campaign's horizon: the
+//     longest t_max any run has reached (at least t_max), so a re-bracketing after extensions
+//     compares like with like.
 #include "analysis/divergence_fit.hpp"
 
 #include <cstdint>
@@ -41,10 +47,15 @@ struct CampaignSettings {
     // (the PDG scale factor: the points scatter more than their intervals say). Measured on
     // the synthetic law of the tests: 86 of 100 intervals covered the truth without, 92 with.
     bool inflate_by_chi2 = true;
-    long max_runs = 400;           // budget, in runs started (extensions not counted)
-    double extend_factor = 3.0;    // a censored run is extended to this multiple of its t_max...
-    double extend_probability = 0.5; // ...when the log-normal gives it this chance to arrest by then
-    double t_max = 2e4;            // of new runs
+    // The interval's shape: the profile likelihood of mu_c (chi^2 + z^2, times the same
+    // inflation; asymmetric near the divergence), or z se about the estimate.
+    bool profile_interval = true;
+    long max_runs = 400;        // budget, in runs started (extensions not counted)
+    double extend_factor = 3.0; // a censored run is extended to this multiple of its t_max...
+    double extend_probability =
+        0.5;                // ...when the log-normal gives it this chance to arrest by then
+    double t_max = 2e4;     // of the first runs (later: the longest any run reached)
+    double max_t_max = 2e5; // no run is extended past this
     std::vector<std::string> validate() const;
 };
 
@@ -70,22 +81,26 @@ struct CampaignStep {
     std::vector<CampaignPoint> points; // the fit's points (refine, done)
     DivergenceFit fit;                 // when fitted
     double half_width = -1;            // of mu_c at `confidence`; -1 when not fitted
+    double low = 0, high = 0;          // the interval (half_width = (high - low) / 2)
     std::string reason;                // one sentence: what is proposed and why, or why done
 };
 
 // mu_c from runs at one friction, as the refine phase estimates it: the censored log-normal
 // mean of every ratio <= up_to with an arrest, points past the peak left out, the power law
-// fitted with the means' intervals as weights, half_width = z se (inflated as set).
+// fitted with the means' intervals as weights; the interval as set (profile or z se).
 struct MuCEstimate {
     std::vector<CampaignPoint> points;
     DivergenceFit fit;
-    double half_width = -1; // -1 when not fitted (fewer than 5 points, or the fit failed)
+    double half_width = -1; // -1 when not fitted (fewer than 5 points, the fit failed, or
+                            // the profile has no upper limit)
+    double low = 0, high = 0;
 };
 MuCEstimate estimate_mu_c(std::span<const CampaignRun> runs, double up_to,
                           const CampaignSettings& settings);
 
 // runs: every run so far at one friction (any order). Seeds of new runs continue after the
 // largest seed used at that ratio.
-CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const CampaignSettings& settings);
+CampaignStep plan_campaign_step(std::span<const CampaignRun> runs,
+                                const CampaignSettings& settings);
 
 } // namespace flowarrest::analysis

@@ -135,8 +135,8 @@ FitSetup set_up_problem(std::span<const double> mu, std::span<const double> tbar
     }
     const std::size_t p = options.fix_t0 ? 3 : 4;
     if (n < p) {
-        setup.error = "need at least " + std::to_string(p) + " points to fit " +
-                      std::to_string(p) + " parameters (got " + std::to_string(n) + ")";
+        setup.error = "need at least " + std::to_string(p) + " points to fit " + std::to_string(p) +
+                      " parameters (got " + std::to_string(n) + ")";
         return setup;
     }
     if (options.fix_t0 && !(std::isfinite(options.t0_value) && options.t0_value >= 0.0)) {
@@ -256,6 +256,92 @@ Candidate scan_start(const FitSetup& setup, const DivergenceOptions& options) {
         }
     }
     return best;
+}
+
+// The chi^2 of the model at ln(mu_c - max mu) = log_gap, minimised over (alpha, ln A[, t0])
+// by BOBYQA from the better of `warm` and an alpha scan at that gap (for each alpha the model
+// is linear in t0 and A, as in scan_start). x: the full internal vector.
+struct ProfilePoint {
+    std::vector<double> x;
+    double chi2 = std::numeric_limits<double>::max();
+};
+struct HeldGap {
+    const Problem* problem;
+    double log_gap;
+    std::vector<double> full;
+};
+double held_gap_objective(unsigned n, const double* v, double* grad, void* data) {
+    auto* held = static_cast<HeldGap*>(data);
+    if (grad)
+        std::fill(grad, grad + n, 0.0);
+    held->full[0] = held->log_gap;
+    std::copy(v, v + n, held->full.begin() + 1);
+    return held->problem->chi2(held->full.data());
+}
+
+ProfilePoint profile_at(const FitSetup& setup, const DivergenceOptions& options, double log_gap,
+                        const std::vector<double>& warm) {
+    const Problem& problem = setup.problem;
+    const std::size_t p = problem.p();
+    Candidate start;
+    std::vector<double> x = warm;
+    x[0] = log_gap;
+    start.consider(x, problem.chi2(x.data()));
+    const double gap = std::exp(log_gap);
+    for (int a = 0; a < 30; ++a) {
+        const double alpha = 0.05 * std::pow(options.alpha_max / 0.05, a / 29.0);
+        double s_w = 0, s_u = 0, s_uu = 0, s_y = 0, s_uy = 0;
+        for (std::size_t i = 0; i < problem.mu.size(); ++i) {
+            const double u = std::pow(problem.mu_max + gap - problem.mu[i], -alpha);
+            const double w = 1.0 / (problem.y[i] * problem.y[i]);
+            s_w += w;
+            s_u += w * u;
+            s_uu += w * u * u;
+            s_y += w * problem.y[i];
+            s_uy += w * u * problem.y[i];
+        }
+        double t0 = options.t0_value;
+        if (problem.fit_t0) {
+            const double det = s_w * s_uu - s_u * s_u;
+            if (!(std::abs(det) > 0.0))
+                continue;
+            t0 = std::clamp((s_uu * s_y - s_u * s_uy) / det, 0.0, 0.999 * problem.y_min);
+        }
+        const double A = (s_uy - t0 * s_u) / s_uu;
+        if (!(A > 0.0) || !std::isfinite(A))
+            continue;
+        x[1] = alpha;
+        x[2] = std::clamp(std::log(A), setup.lower[2], setup.upper[2]);
+        if (problem.fit_t0)
+            x[3] = t0 / problem.y_min;
+        start.consider(x, problem.chi2(x.data()));
+    }
+    HeldGap held{&problem, log_gap, start.x};
+    nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(p - 1));
+    opt.set_lower_bounds(std::vector<double>(setup.lower.begin() + 1, setup.lower.end()));
+    opt.set_upper_bounds(std::vector<double>(setup.upper.begin() + 1, setup.upper.end()));
+    opt.set_min_objective(held_gap_objective, &held);
+    opt.set_xtol_rel(1e-10);
+    opt.set_ftol_rel(1e-13);
+    opt.set_maxeval(5000);
+    std::vector<double> v(start.x.begin() + 1, start.x.end());
+    for (std::size_t k = 0; k < v.size(); ++k)
+        v[k] = std::clamp(v[k], setup.lower[k + 1], setup.upper[k + 1]);
+    double c = start.chi2;
+    try {
+        opt.optimize(v, c);
+    } catch (const nlopt::roundoff_limited&) {
+    } catch (const std::exception&) {
+        v.assign(start.x.begin() + 1, start.x.end());
+        c = start.chi2;
+    }
+    ProfilePoint out;
+    out.x = start.x;
+    std::copy(v.begin(), v.end(), out.x.begin() + 1);
+    out.chi2 = std::min(c, start.chi2);
+    if (c > start.chi2)
+        out.x = start.x;
+    return out;
 }
 
 // Bounded trust region (BOBYQA, Powell 2009) from the start.
@@ -438,6 +524,80 @@ DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double>
 } // namespace flowarrest::analysis
 
 namespace flowarrest::analysis {
+
+MuCProfile profile_mu_c(std::span<const double> mu, std::span<const double> tbar,
+                        std::span<const double> lo, std::span<const double> hi,
+                        const DivergenceFit& fit, double delta_chi2,
+                        const DivergenceOptions& options) {
+    detail::init_gsl();
+    MuCProfile out;
+    if (!fit.ok()) {
+        out.status = fit.status;
+        out.message = "no fit to profile: " + fit.message;
+        return out;
+    }
+    if (!(delta_chi2 > 0.0 && std::isfinite(delta_chi2))) {
+        out.message = "delta_chi2 must be finite and > 0";
+        return out;
+    }
+    const FitSetup setup = set_up_problem(mu, tbar, lo, hi, options);
+    if (!setup.error.empty()) {
+        out.message = setup.error;
+        return out;
+    }
+    const Problem& problem = setup.problem;
+    std::vector<double> best{std::log(fit.mu_c - problem.mu_max), fit.alpha, std::log(fit.A)};
+    if (problem.fit_t0)
+        best.push_back(fit.t0 / problem.y_min);
+    const ProfilePoint at_best = profile_at(setup, options, best[0], best);
+    const double threshold = std::min(problem.chi2(best.data()), at_best.chi2) + delta_chi2;
+    ++out.evaluations;
+    // From the optimum outwards in steps of ln(gap) until chi^2 passes the threshold or the
+    // bound is reached (open), then bisection on ln(gap) to 1e-5 (relative gap).
+    auto limit = [&](double direction, double bound, bool& open) {
+        std::vector<double> warm = at_best.x;
+        double inside = best[0];
+        for (;;) {
+            double next = inside + direction * 0.5;
+            if (direction * (next - bound) >= 0)
+                next = bound;
+            const ProfilePoint pp = profile_at(setup, options, next, warm);
+            ++out.evaluations;
+            if (pp.chi2 > threshold) {
+                double outside = next;
+                while (std::abs(outside - inside) > 1e-5) {
+                    const double mid = 0.5 * (inside + outside);
+                    const ProfilePoint pm = profile_at(setup, options, mid, warm);
+                    ++out.evaluations;
+                    if (pm.chi2 > threshold) {
+                        outside = mid;
+                    } else {
+                        inside = mid;
+                        warm = pm.x;
+                    }
+                }
+                return 0.5 * (inside + outside);
+            }
+            warm = pp.x;
+            inside = next;
+            if (next == bound) {
+                open = true;
+                return bound;
+            }
+        }
+    };
+    const double g_low = limit(-1.0, setup.lower[0], out.low_at_bound);
+    const double g_high = limit(+1.0, setup.upper[0], out.high_open);
+    out.low = out.low_at_bound ? problem.mu_max : problem.mu_max + std::exp(g_low);
+    out.high = problem.mu_max + std::exp(g_high);
+    out.status = FitStatus::ok;
+    std::ostringstream os;
+    os << "profile of chi^2 + " << delta_chi2
+       << (out.low_at_bound ? "; no lower limit above max(mu)" : "")
+       << (out.high_open ? "; no upper limit within 100 spans of mu" : "");
+    out.message = os.str();
+    return out;
+}
 
 DivergenceScreen screen_past_divergence(std::span<const double> mu, std::span<const double> tbar,
                                         std::span<const double> arrested_fraction,

@@ -48,6 +48,28 @@ DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double>
                              std::span<const double> tbar_hi = {},
                              const DivergenceOptions& options = {});
 
+// Profile-likelihood interval of mu_c: the values of mu_c at which chi^2, minimised over
+// alpha, t0 and A with mu_c held, rises delta_chi2 above its minimum (z^2 = 3.84 at 95% when
+// the intervals are absolute errors; times the reduced chi^2 to scale them as the PDG does).
+// Near the divergence chi^2 is far from quadratic in mu_c -- mu_c cannot fall below the
+// largest mu, and above it chi^2 rises slowly -- so this interval is asymmetric, and it covers
+// the truth where the symmetric z se does not (docs/statistics.md).
+struct MuCProfile {
+    double low = 0, high = 0;
+    bool low_at_bound = false; // chi^2 stays below the threshold down to mu_c = max(mu)
+    bool high_open = false;    // ... up to mu_c = max(mu) + 100 (max mu - min mu): no upper limit
+    int evaluations = 0;       // profile points computed
+    FitStatus status = FitStatus::invalid_input;
+    std::string message;
+    bool ok() const { return status == FitStatus::ok; }
+};
+// fit: the result of fit_divergence on the same points and options (its optimum starts the
+// walk outwards).
+MuCProfile profile_mu_c(std::span<const double> mu, std::span<const double> tbar,
+                        std::span<const double> tbar_lo, std::span<const double> tbar_hi,
+                        const DivergenceFit& fit, double delta_chi2,
+                        const DivergenceOptions& options = {});
+
 // Points past the divergence (docs/statistics.md, "Points past the divergence"). Above mu_c
 // few runs arrest, and those that do arrest early, so the mean of the arrested runs falls
 // again; one such point makes the monotone model fit badly everywhere. A point is excluded

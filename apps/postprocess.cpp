@@ -121,9 +121,13 @@ void add_options(PostprocessOptions& o) {
         "target-half-width", po::value<double>()->default_value(d.target_half_width),
         "stop when mu_c's interval is this narrow")(
         "max-runs", po::value<long>()->default_value(d.max_runs), "budget in runs")(
-        "run-t-max", po::value<double>()->default_value(d.t_max), "t_max of new runs")(
+        "run-t-max", po::value<double>()->default_value(d.t_max),
+        "t_max of the first runs (later runs: the longest t_max reached)")(
+        "max-t-max", po::value<double>()->default_value(d.max_t_max),
+        "no run is extended past this time")(
         "extend-factor", po::value<double>()->default_value(d.extend_factor),
-        "extend censored runs to this multiple of their t_max");
+        "extend censored runs to this multiple of their t_max")(
+        "wald-interval", "mu_c's interval as z se instead of the profile likelihood");
 }
 
 // campaign: the next round of the adaptive campaign (a records file may have no rows yet).
@@ -142,6 +146,8 @@ postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::
     s.max_runs = vm["max-runs"].as<long>();
     s.t_max = vm["run-t-max"].as<double>();
     s.extend_factor = vm["extend-factor"].as<double>();
+    s.max_t_max = vm["max-t-max"].as<double>();
+    s.profile_interval = !vm.count("wald-interval");
     s.confidence = confidence;
     const auto problems = s.validate();
     if (!problems.empty())

@@ -157,7 +157,7 @@ OutputTable campaign_command(const cli::Table& records, double mu_s,
     if (step.bracket_lo > 0 && step.bracket_hi > 0)
         line << ", bracket [" << step.bracket_lo << ", " << step.bracket_hi << "]";
     if (step.half_width >= 0)
-        line << ", mu_c = " << step.fit.mu_c << " +- " << step.half_width;
+        line << ", mu_c = " << step.fit.mu_c << " [" << step.low << ", " << step.high << "]";
     line << ": " << step.reason;
     log = line.str();
     OutputTable out;

@@ -77,7 +77,8 @@ TEST(Campaign, BracketsThenFitsAndStopsAtTheTarget) {
     EXPECT_GE(o.last.bracket_hi + 1e-12, law.mu_c - s.bracket_width);
     ASSERT_GE(o.last.half_width, 0) << o.last.reason;
     EXPECT_LE(o.last.half_width, s.target_half_width) << o.last.reason;
-    EXPECT_NEAR(o.last.fit.mu_c, law.mu_c, o.last.half_width) << o.last.reason;
+    EXPECT_LE(o.last.low, law.mu_c) << o.last.reason;
+    EXPECT_GE(o.last.high, law.mu_c) << o.last.reason;
     EXPECT_LE(o.runs, s.max_runs);
 }
 
@@ -98,6 +99,96 @@ TEST(Campaign, InvalidSettingsAreNamed) {
     EXPECT_EQ(s.validate().size(), 2u);
 }
 
+// Runs at one ratio: `count` seeds from `first`, arrested at t (slightly spread) or censored
+// at t_max.
+void add_runs(std::vector<CampaignRun>& runs, double ratio, int count, bool arrested, double t,
+              double t_max, std::uint64_t first = 1) {
+    for (int k = 0; k < count; ++k) {
+        const double tk = arrested ? t * (1 + 0.01 * k) : t_max;
+        runs.push_back({ratio, first + static_cast<std::uint64_t>(k), arrested, tk, t_max, ratio});
+    }
+}
+
+// A finished bracket [0.35, 0.369] and design (fractions 0.8, 0.9, 1 of a), with flat arrest
+// times below a: the power law has nothing to fit.
+std::vector<CampaignRun> flat_campaign(double t_max_b) {
+    std::vector<CampaignRun> runs;
+    add_runs(runs, 0.05, 4, true, 5000, 2e4);
+    add_runs(runs, 0.6, 4, false, 0, 2e4);
+    add_runs(runs, 0.325, 4, true, 5000, 2e4);
+    add_runs(runs, 0.4625, 4, false, 0, 2e4);
+    add_runs(runs, 0.39, 4, false, 0, 2e4);
+    add_runs(runs, 0.35, 4, true, 5000, 2e4);
+    add_runs(runs, 0.369, 4, false, 0, t_max_b);
+    add_runs(runs, 0.28, 4, true, 5000, 2e4);
+    add_runs(runs, 0.315, 4, true, 5000, 2e4);
+    return runs;
+}
+CampaignSettings flat_settings() {
+    CampaignSettings s;
+    s.design = {0.8, 0.9, 1.0};
+    s.design_seeds = 4;
+    s.max_t_max = 1e5;
+    return s;
+}
+
+TEST(Campaign, AnUndeterminedFitExtendsTheCensoredRunsAboveTheBracket) {
+    // The divergence shows past a, where the runs are censored: they are extended (3 x t_max),
+    // not replaced by new seeds at ratios that already arrest.
+    const CampaignStep step = plan_campaign_step(flat_campaign(2e4), flat_settings());
+    EXPECT_EQ(step.phase, CampaignPhase::refine) << step.reason;
+    EXPECT_EQ(step.bracket_lo, 0.35);
+    EXPECT_EQ(step.bracket_hi, 0.369);
+    EXPECT_LT(step.half_width, 0) << step.reason;
+    ASSERT_EQ(step.requests.size(), 4u) << step.reason;
+    for (const RunRequest& q : step.requests) {
+        EXPECT_TRUE(q.extend);
+        EXPECT_EQ(q.ratio, 0.369);
+        EXPECT_EQ(q.t_max, 6e4);
+    }
+}
+
+TEST(Campaign, ExtensionsStopAtTheirLimitAndNewRunsReachTheLongestTimeReached) {
+    // Censored at 6e4: extended to the limit 1e5, not 1.8e5.
+    CampaignStep step = plan_campaign_step(flat_campaign(6e4), flat_settings());
+    ASSERT_EQ(step.requests.size(), 4u) << step.reason;
+    EXPECT_TRUE(step.requests.front().extend);
+    EXPECT_EQ(step.requests.front().t_max, 1e5);
+    // Censored at the limit: new seeds instead, with the campaign's horizon as their t_max.
+    step = plan_campaign_step(flat_campaign(1e5), flat_settings());
+    ASSERT_FALSE(step.requests.empty()) << step.reason;
+    for (const RunRequest& q : step.requests) {
+        EXPECT_FALSE(q.extend) << step.reason;
+        EXPECT_EQ(q.t_max, 1e5) << step.reason;
+    }
+}
+
+TEST(Campaign, ABracketThatMovesUpKeepsItsDesignRatios) {
+    // The design for a = 0.30 was run; then the runs at 0.33 arrested after an extension, so
+    // a = 0.33. Its fractions 0.4..0.9 have design ratios near them already (0.12..0.30):
+    // only 0.96 a, with none near it, gets a new ratio, and a itself its missing seeds.
+    std::vector<CampaignRun> runs;
+    add_runs(runs, 0.05, 4, true, 2500, 2e4);
+    add_runs(runs, 0.6, 4, false, 0, 2e4);
+    for (double r : {0.12, 0.195, 0.24, 0.27, 0.288, 0.30})
+        add_runs(runs, r, 8, true, 2000 + 300 / (0.4 - r), 2e4);
+    add_runs(runs, 0.33, 4, true, 3e4, 6e4);
+    add_runs(runs, 0.35, 4, false, 0, 2e4);
+    CampaignSettings s;
+    const CampaignStep step = plan_campaign_step(runs, s);
+    EXPECT_EQ(step.phase, CampaignPhase::design) << step.reason;
+    EXPECT_EQ(step.bracket_lo, 0.33);
+    std::map<double, int> asked;
+    for (const RunRequest& q : step.requests) {
+        EXPECT_FALSE(q.extend);
+        EXPECT_EQ(q.t_max, 6e4); // the horizon
+        ++asked[q.ratio];
+    }
+    ASSERT_EQ(asked.size(), 2u) << step.reason;
+    EXPECT_EQ(asked[0.33], 4);                                // a: 4 -> design_seeds 8
+    EXPECT_EQ(asked[std::round(0.96 * 0.33 * 1e4) / 1e4], 8); // 0.3168: nothing within 0.0066
+}
+
 // Coverage: the campaign's 95% interval of mu_c covers the truth in at least 90 of 100
 // seeded repetitions (issue 14). FLOWARREST_CAMPAIGN_REPEATS sets a smaller count for CI.
 TEST(Campaign, IntervalCoversTheTruthAtItsNominalLevel) {
@@ -113,7 +204,7 @@ TEST(Campaign, IntervalCoversTheTruthAtItsNominalLevel) {
         if (o.last.half_width < 0)
             continue;
         ++fitted;
-        covered += std::fabs(o.last.fit.mu_c - law.mu_c) <= o.last.half_width;
+        covered += o.last.low <= law.mu_c && law.mu_c <= o.last.high;
     }
     std::printf("campaign coverage: %d of %d covered (%d fitted), %.1f runs per campaign\n",
                 covered, repeats, fitted, static_cast<double>(runs) / repeats);

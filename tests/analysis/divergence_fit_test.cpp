@@ -92,6 +92,94 @@ TEST(DivergenceFit, NoisyFitsCoverTheTruthWithinTheirStandardErrors) {
     EXPECT_LT(covered, 0.995 * fitted);
 }
 
+namespace {
+struct Coverage {
+    int fitted = 0, profile = 0, wald = 0;
+};
+// Noisy data sets with log-normal noise of sd `sigma` and intervals from the true noise; how
+// often the profile interval (chi^2 + z^2) and z se cover mu_c.
+Coverage profile_coverage(const std::vector<double>& mu, double sigma, int sets,
+                          std::uint64_t seed) {
+    const double z = 1.959963984540054;
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, sigma);
+    Coverage c;
+    for (int k = 0; k < sets; ++k) {
+        auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
+        std::vector<double> lo, hi;
+        for (auto& y : p.tbar) {
+            y *= std::exp(noise(rng));
+            lo.push_back(y * std::exp(-z * sigma));
+            hi.push_back(y * std::exp(z * sigma));
+        }
+        const auto fit = fit_divergence(p.mu, p.tbar, lo, hi);
+        if (!fit.ok() || !fit.std_errors_defined)
+            continue;
+        const auto profile = profile_mu_c(p.mu, p.tbar, lo, hi, fit, z * z);
+        EXPECT_TRUE(profile.ok()) << profile.message;
+        if (!profile.ok())
+            continue;
+        EXPECT_LE(profile.low, fit.mu_c);
+        EXPECT_GE(profile.high, fit.mu_c);
+        ++c.fitted;
+        c.profile += profile.low <= 0.40 && 0.40 <= profile.high;
+        c.wald += std::abs(fit.mu_c - 0.40) <= z * fit.se_mu_c;
+    }
+    return c;
+}
+} // namespace
+
+TEST(DivergenceFit, ProfileIntervalKeepsItsLevelNearTheDivergence) {
+    // Points like an adaptive campaign's: the top one 0.006 below mu_c, 15% noise on each
+    // mean. chi^2 is far from quadratic in mu_c there; the profile interval keeps its level
+    // (here z se does too, 283 of 300; in the campaign, with stopping at a target width and
+    // censored means, it does not: docs/campaign.md).
+    const std::vector<double> mu{0.15, 0.245, 0.30, 0.34, 0.36, 0.377, 0.394};
+    const Coverage c = profile_coverage(mu, 0.15, 300, 23);
+    std::printf("near the divergence: profile covers %d, z se %d, of %d fits\n", c.profile, c.wald,
+                c.fitted);
+    ASSERT_GE(c.fitted, 270);
+    // 95% nominal; binomial sd 1.3% at 300 sets: 0.92 is more than 2 sd below.
+    EXPECT_GT(c.profile, 0.92 * c.fitted);
+    EXPECT_LT(c.profile, 0.99 * c.fitted);
+}
+
+TEST(DivergenceFit, ProfileIntervalIsTheLinearisedOneWhenChi2IsQuadratic) {
+    // Precise means far from mu_c: chi^2 is nearly quadratic over the interval, so the profile
+    // limits sit at mu_c -+ z se to within 5% (the asymmetry falls with the interval: it is
+    // -9%/+11% at a 0.2% error per point, mu_c 0.06 above the last, -2.4%/+2.5% at 0.05%).
+    const double z = 1.959963984540054, sigma = 0.0005;
+    const std::vector<double> mu{0.10, 0.15, 0.20, 0.25, 0.28, 0.30, 0.32, 0.34};
+    auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
+    std::vector<double> lo, hi;
+    for (double y : p.tbar) {
+        lo.push_back(y * std::exp(-z * sigma));
+        hi.push_back(y * std::exp(z * sigma));
+    }
+    const auto fit = fit_divergence(p.mu, p.tbar, lo, hi);
+    ASSERT_TRUE(fit.ok()) << fit.message;
+    const auto profile = profile_mu_c(p.mu, p.tbar, lo, hi, fit, z * z);
+    ASSERT_TRUE(profile.ok()) << profile.message;
+    EXPECT_FALSE(profile.low_at_bound);
+    EXPECT_FALSE(profile.high_open);
+    std::printf("profile -%.6f +%.6f, z se %.6f\n", fit.mu_c - profile.low, profile.high - fit.mu_c,
+                z * fit.se_mu_c);
+    EXPECT_NEAR(fit.mu_c - profile.low, z * fit.se_mu_c, 0.05 * z * fit.se_mu_c);
+    EXPECT_NEAR(profile.high - fit.mu_c, z * fit.se_mu_c, 0.05 * z * fit.se_mu_c);
+}
+
+TEST(DivergenceFit, ProfileOfNoFitOrABadThresholdIsRefused) {
+    const std::vector<double> mu{0.1, 0.2, 0.3, 0.35, 0.38};
+    const auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
+    const auto fit = fit_divergence(p.mu, p.tbar);
+    ASSERT_TRUE(fit.ok()) << fit.message;
+    EXPECT_EQ(profile_mu_c(p.mu, p.tbar, {}, {}, fit, 0.0).status, FitStatus::invalid_input);
+    EXPECT_EQ(profile_mu_c(p.mu, p.tbar, {}, {}, fit, NAN).status, FitStatus::invalid_input);
+    DivergenceFit none;
+    EXPECT_FALSE(profile_mu_c(p.mu, p.tbar, {}, {}, none, 3.84).ok());
+    EXPECT_TRUE(profile_mu_c(p.mu, p.tbar, {}, {}, fit, 3.84).ok());
+}
+
 TEST(DivergenceFit, FixedT0AndNoDegreesOfFreedom) {
     const std::vector<double> mu{0.1, 0.2, 0.25, 0.28};
     const auto p = exact_points(mu, 0.3, 1.0, 0.0, 5.0);
