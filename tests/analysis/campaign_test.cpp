@@ -190,12 +190,15 @@ TEST(Campaign, ABracketThatMovesUpKeepsItsDesignRatios) {
 }
 
 // Coverage: the campaign's 95% interval of mu_c covers the truth in at least 90 of 100
-// seeded repetitions (issue 14). FLOWARREST_CAMPAIGN_REPEATS sets a smaller count for CI.
+// seeded repetitions (issue 14). FLOWARREST_CAMPAIGN_REPEATS sets another count,
+// FLOWARREST_CAMPAIGN_INTERVAL=wald the z se interval instead of the profile (docs/campaign.md).
 TEST(Campaign, IntervalCoversTheTruthAtItsNominalLevel) {
     const char* env = std::getenv("FLOWARREST_CAMPAIGN_REPEATS");
     const int repeats = env ? std::atoi(env) : 100;
     const SyntheticLaw law;
     CampaignSettings s;
+    const char* interval = std::getenv("FLOWARREST_CAMPAIGN_INTERVAL");
+    s.profile_interval = !(interval && std::string(interval) == "wald");
     int covered = 0, fitted = 0;
     long runs = 0;
     for (int w = 0; w < repeats; ++w) {
@@ -221,6 +224,8 @@ namespace {
 TEST(Campaign, CostsLessThanTheGridOnTheSyntheticLaw) {
     const SyntheticLaw law;
     CampaignSettings s;
+    const char* interval = std::getenv("FLOWARREST_CAMPAIGN_INTERVAL"); // both use it
+    s.profile_interval = !(interval && std::string(interval) == "wald");
     const std::vector<double> grid = {0.10, 0.15, 0.20, 0.25, 0.28, 0.30,
                                       0.32, 0.34, 0.36, 0.38, 0.40};
     std::vector<double> ratios;

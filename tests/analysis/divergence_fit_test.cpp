@@ -168,6 +168,26 @@ TEST(DivergenceFit, ProfileIntervalIsTheLinearisedOneWhenChi2IsQuadratic) {
     EXPECT_NEAR(profile.high - fit.mu_c, z * fit.se_mu_c, 0.05 * z * fit.se_mu_c);
 }
 
+TEST(DivergenceFit, ProfileIntervalMatchesScipyOnTheSameData) {
+    const auto data = read_tsv(data_path("divergence_points.tsv"));
+    const auto ref = read_tsv(data_path("divergence_profile.ref.tsv"));
+    ASSERT_EQ(ref.rows.size(), 1u);
+    const double delta = std::stod(ref.rows[0][1]);
+    const auto fit = fit_divergence(data.column("mu"), data.column("tbar"), data.column("tbar_lo"),
+                                    data.column("tbar_hi"));
+    ASSERT_TRUE(fit.ok()) << fit.message;
+    const auto profile = profile_mu_c(data.column("mu"), data.column("tbar"), data.column("tbar_lo"),
+                                      data.column("tbar_hi"), fit, delta);
+    ASSERT_TRUE(profile.ok()) << profile.message;
+    // The limits' distance from the largest mu (0.348), against scipy's least_squares per
+    // held mu_c and brentq: 1e-4 relative (our bisection stops at 1e-5 in ln(gap)).
+    const double mu_max = 0.348;
+    EXPECT_LT(rel(profile.low - mu_max, std::stod(ref.rows[0][2]) - mu_max), 1e-4);
+    EXPECT_LT(rel(profile.high - mu_max, std::stod(ref.rows[0][3]) - mu_max), 1e-4);
+    std::printf("profile [%.10f, %.10f], scipy [%s, %s]\n", profile.low, profile.high,
+                ref.rows[0][2].c_str(), ref.rows[0][3].c_str());
+}
+
 TEST(DivergenceFit, ProfileOfNoFitOrABadThresholdIsRefused) {
     const std::vector<double> mu{0.1, 0.2, 0.3, 0.35, 0.38};
     const auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);

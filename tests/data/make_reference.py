@@ -100,6 +100,31 @@ for mode in ("relative", "linear"):
                  float(2 * r.cost)))
 write("divergence_points.ref.tsv", ["residuals", "mu_c", "alpha", "t0", "A", "chi2"], rows)
 
+# Profile-likelihood interval of mu_c on the same points (relative residuals): chi^2
+# minimised over (alpha, ln A, t0) with mu_c held, and the two mu_c where it rises z^2 above
+# its minimum, by Brent's method.
+sig = (np.log(hi) - np.log(lo)) / (2 * z)
+best = rows[0]
+
+
+def profile(mc, start):
+    def res(p):
+        al, la, t = p
+        return (np.log(t + np.exp(la) * (mc - mu) ** (-al)) - np.log(tbar)) / sig
+    r = optimize.least_squares(res, start, method="trf",
+                               bounds=([1e-8, -700, 0.0], [20.0, 700, tbar.min()]),
+                               xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=100000)
+    return 2 * r.cost
+
+
+start = [best[2], np.log(best[4]), best[3]]
+chi2_min = best[5]
+excess = lambda mc: profile(mc, start) - chi2_min - z * z
+low = optimize.brentq(excess, mu.max() + 1e-9, best[1], xtol=1e-14)
+high = optimize.brentq(excess, best[1], best[1] + 0.5, xtol=1e-14)
+write("divergence_profile.ref.tsv", ["residuals", "delta_chi2", "low", "high"],
+      [("relative", float(z * z), float(low), float(high))])
+
 # Model comparison reference: each law fitted by scipy on t >= x_min, truncated at x_min,
 # censored through logsf; Vuong's ratio from the pointwise log-likelihoods.
 t = rng.lognormal(4.0, 1.0, 300)
