@@ -133,10 +133,9 @@ void pair_forces_for_rows_reference(const ContactParams& params_in, const Mat3& 
 // pair order, so every sum is taken in the reference kernel's order: the results are the
 // same bit for bit.
 // What pass 2b does with each contact's force and torque: add them to both particles (one
-// thread), store them per pair for the gather (several threads, the reference kernel), or
-// leave them in the contact arrays for the owners' scatter (several threads, this kernel),
+// thread), or leave them in the contact arrays for the owners' scatter (several threads),
 // noting the contacts whose j lies beyond the rows' owner (`outgoing`).
-enum class Pass2b { scatter, store_pairs, deferred };
+enum class Pass2b { scatter, deferred };
 
 // kEnergy: sum the elastic energy of the contacts (ForceScratch::potential_energy).
 template <bool kFriction, Pass2b kMode, bool kEnergy>
@@ -159,7 +158,6 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
     std::int32_t* const touch_row = scratch.touch_row.data();
     Vec3* const touch_r = scratch.touch_r.data();
     double* const touch_r_sq = scratch.touch_r_sq.data();
-    std::uint8_t* const touch_flag = scratch.touch_flag.data();
     const std::int32_t* const pair_j = pairs.j.data();
     const std::uint8_t* const pair_image = pairs.image.data();
     const Vec3* const x = pt.x.data();
@@ -180,8 +178,6 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
             touch_r[k] = r_ij;
             touch_r_sq[k] = r_sq;
             k += static_cast<std::size_t>(touching);
-            if constexpr (kMode == Pass2b::store_pairs) // the gather masks stale entries
-                touch_flag[p] = static_cast<std::uint8_t>(touching);
             if constexpr (kFriction) {
                 // Contact lost: erase history. A bit mask, not a select: GCC turns a select
                 // back into the branch this pass exists to avoid. Keeps +0.0 exactly.
@@ -307,7 +303,7 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
         pass_2a(std::true_type{});
     else
         pass_2a(std::false_type{});
-    // Pass 2b, in contact order: add to the particles (or store per pair for the gather) and
+    // Pass 2b, in contact order: add to the particles (or leave for the owners' scatter) and
     // to the block's sums.
     for (k = p_begin; k < k_end; ++k) {
         const auto p = static_cast<std::size_t>(touch_pair[k]);
@@ -319,9 +315,6 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
             if constexpr (kScatter) {
                 pt_out.torque[i] -= out_arm[2 * k] * n_cross_ft;
                 pt_out.torque[j] -= out_arm[2 * k + 1] * n_cross_ft;
-            } else if constexpr (kMode == Pass2b::store_pairs) {
-                scratch.pair_torque_i[p] = -out_arm[2 * k] * n_cross_ft;
-                scratch.pair_torque_j[p] = -out_arm[2 * k + 1] * n_cross_ft;
             }
             sums.sliding += out_slide[k];
             springs[p].xi = Vec3(out_xi[3 * k], out_xi[3 * k + 1], out_xi[3 * k + 2]);
@@ -329,8 +322,6 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
         if constexpr (kScatter) {
             pt_out.force[i] += force;
             pt_out.force[j] -= force;
-        } else if constexpr (kMode == Pass2b::store_pairs) {
-            scratch.pair_force[p] = force;
         } else if (j >= owner_end) {
             outgoing->push_back(static_cast<std::int32_t>(k));
         }
@@ -352,7 +343,8 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
 // Adds contact k's force and torque to particle i (its row) or j, with the expressions of
 // pass 2b's scatter, so that the owners' scatter gives the one-thread bits.
 template <bool kFriction>
-[[gnu::always_inline]] inline void add_contact_to_i(const ForceScratch& s, std::size_t k, std::size_t i, Particles& pt) {
+[[gnu::always_inline]] inline void add_contact_to_i(const ForceScratch& s, std::size_t k,
+                                                     std::size_t i, Particles& pt) {
     if constexpr (kFriction) {
         const Vec3 n_cross_ft(s.touch_torque[3 * k], s.touch_torque[3 * k + 1],
                               s.touch_torque[3 * k + 2]);
@@ -361,7 +353,8 @@ template <bool kFriction>
     pt.force[i] += Vec3(s.touch_force[3 * k], s.touch_force[3 * k + 1], s.touch_force[3 * k + 2]);
 }
 template <bool kFriction>
-[[gnu::always_inline]] inline void add_contact_to_j(const ForceScratch& s, std::size_t k, std::size_t j, Particles& pt) {
+[[gnu::always_inline]] inline void add_contact_to_j(const ForceScratch& s, std::size_t k,
+                                                     std::size_t j, Particles& pt) {
     if constexpr (kFriction) {
         const Vec3 n_cross_ft(s.touch_torque[3 * k], s.touch_torque[3 * k + 1],
                               s.touch_torque[3 * k + 2]);
@@ -376,21 +369,23 @@ void pair_forces_for_rows(ForceKernel kernel, const ContactParams& params, const
                           std::vector<TangentialSpring>& springs, double dt, const Particles& pt,
                           Particles& pt_out, ForceScratch& scratch, std::size_t row_begin,
                           std::size_t row_end, ForceSums& block_sums) {
-    if (kernel == ForceKernel::compact) {
-        constexpr Pass2b kMode = kScatter ? Pass2b::scatter : Pass2b::store_pairs;
-        if (scratch.potential_energy)
-            pair_forces_for_rows_compact<kFriction, kMode, true>(params, L, shifts, pairs, springs,
-                                                                 dt, pt, pt_out, scratch,
-                                                                 row_begin, row_end, block_sums);
-        else
-            pair_forces_for_rows_compact<kFriction, kMode, false>(params, L, shifts, pairs,
-                                                                  springs, dt, pt, pt_out, scratch,
-                                                                  row_begin, row_end, block_sums);
-    } else {
-        pair_forces_for_rows_reference<kFriction, kScatter>(params, L, shifts, pairs, springs,
-                                                            dt, pt, pt_out, scratch, row_begin,
-                                                            row_end, block_sums);
+    // The compact kernel on several threads takes owner_scatter_forces, never this path.
+    if constexpr (kScatter) {
+        if (kernel == ForceKernel::compact) {
+            if (scratch.potential_energy)
+                pair_forces_for_rows_compact<kFriction, Pass2b::scatter, true>(
+                    params, L, shifts, pairs, springs, dt, pt, pt_out, scratch, row_begin, row_end,
+                    block_sums);
+            else
+                pair_forces_for_rows_compact<kFriction, Pass2b::scatter, false>(
+                    params, L, shifts, pairs, springs, dt, pt, pt_out, scratch, row_begin, row_end,
+                    block_sums);
+            return;
+        }
     }
+    pair_forces_for_rows_reference<kFriction, kScatter>(params, L, shifts, pairs, springs, dt, pt,
+                                                        pt_out, scratch, row_begin, row_end,
+                                                        block_sums);
 }
 
 void add_block(ForceSums& total, const ForceSums& block) {
@@ -516,7 +511,6 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
         scratch.touch_energy.resize(n_pairs);
         scratch.touch_ratio.resize(n_pairs);
         scratch.touch_sliding.resize(n_pairs);
-        scratch.touch_flag.resize(n_pairs);
         if (friction)
             scratch.touch_spring.resize(3 * n_pairs);
     }
@@ -546,7 +540,9 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
             for (std::size_t i = 0; i < n; ++i)
                 pt.force[i] -= drag * pt.u[i];
     } else {
-        scratch.pair_force.resize(n_pairs, Vec3::Zero()); // stale entries are masked, never garbage
+        // Several threads, the reference kernel: every listed pair's force stored (zero when
+        // not touching), then gathered per particle.
+        scratch.pair_force.resize(n_pairs, Vec3::Zero());
         if (friction) {
             scratch.pair_torque_i.resize(n_pairs, Vec3::Zero());
             scratch.pair_torque_j.resize(n_pairs, Vec3::Zero());
@@ -576,21 +572,7 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
             }
 #pragma omp barrier // every pair result is stored before any particle gathers
             // Gather in the scatter's order: first the pairs where i is j (by pair index), then
-            // i's own row. Each particle gets the same sum, bit for bit, as on one thread. The
-            // compact kernel leaves untouched pairs' entries stale and flags them instead of
-            // zeroing every listed pair each step: their bits are masked to +0.0 here, which
-            // adds exactly what the reference kernel's stored zeros add.
-            const bool flagged = scratch.kernel == ForceKernel::compact;
-            const std::uint8_t* const touch_flag = scratch.touch_flag.data();
-            auto entry = [&](const std::vector<Vec3>& values, std::size_t p) {
-                if (!flagged)
-                    return values[p];
-                const std::uint64_t keep = 0 - static_cast<std::uint64_t>(touch_flag[p]);
-                const Vec3& v = values[p];
-                return Vec3(std::bit_cast<double>(std::bit_cast<std::uint64_t>(v.x()) & keep),
-                            std::bit_cast<double>(std::bit_cast<std::uint64_t>(v.y()) & keep),
-                            std::bit_cast<double>(std::bit_cast<std::uint64_t>(v.z()) & keep));
-            };
+            // i's own row. Each particle gets the same sum, bit for bit, as on one thread.
 #pragma omp for schedule(static)
             for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
                 const auto i = static_cast<std::size_t>(ii);
@@ -599,14 +581,14 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
                 for (auto q = pairs.col_start[i]; q < pairs.col_start[i + 1]; ++q) {
                     const auto p =
                         static_cast<std::size_t>(pairs.col_pair[static_cast<std::size_t>(q)]);
-                    f -= entry(scratch.pair_force, p);
+                    f -= scratch.pair_force[p];
                     if (friction)
-                        t += entry(scratch.pair_torque_j, p);
+                        t += scratch.pair_torque_j[p];
                 }
                 for (auto p = pairs.row_start[i]; p < pairs.row_start[i + 1]; ++p) {
-                    f += entry(scratch.pair_force, static_cast<std::size_t>(p));
+                    f += scratch.pair_force[static_cast<std::size_t>(p)];
                     if (friction)
-                        t += entry(scratch.pair_torque_i, static_cast<std::size_t>(p));
+                        t += scratch.pair_torque_i[static_cast<std::size_t>(p)];
                 }
                 if (drag != 0.0)
                     f -= drag * pt.u[i];

@@ -43,7 +43,6 @@ struct ForceScratch {
     // Its per-contact results: force, n x F_t (3 each), arms (2), energy, overlap ratio.
     std::vector<double> touch_force, touch_torque, touch_arm, touch_energy, touch_ratio;
     std::vector<double> touch_spring; // the advanced spring, 3 per contact
-    std::vector<std::uint8_t> touch_flag; // per listed pair: touching this step (threads > 1)
     std::vector<std::int32_t> touch_sliding;
     std::vector<Vec3> pair_force;
     std::vector<Vec3> pair_torque_i; // torque on i from this pair
