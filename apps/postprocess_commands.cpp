@@ -3,6 +3,7 @@
 #include "common/errors.hpp"
 
 #include "analysis/bootstrap.hpp"
+#include "analysis/gsl_support.hpp"
 #include "analysis/lognormal.hpp"
 #include "analysis/model_comparison.hpp"
 #include "analysis/two_sample.hpp"
@@ -357,7 +358,7 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
     for (const char* c :
          {"n", "mu_c", "se_mu_c", "alpha", "se_alpha", "t0", "se_t0", "A", "se_A", "chi2",
           "reduced_chi2", "dof", "residuals", "weighted", "status", "message", "excluded",
-          "fit_ok"})
+          "fit_ok", "mu_c_lo", "mu_c_hi"})
         out.columns.push_back(c);
     const bool counts = table.find(columns.runs) >= 0 && table.find(columns.arrested) >= 0;
     for (const auto& [key, all_rows] : groups) {
@@ -413,9 +414,20 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
                 row.push_back(Undefined{});
             row.insert(row.end(),
                        {std::string(to_string(fit.residuals)), static_cast<long>(fit.weighted),
-                        std::string(to_string(fit.status)), fit.message, excluded, 0L});
+                        std::string(to_string(fit.status)), fit.message, excluded, 0L,
+                        Undefined{}, Undefined{}});
             out.rows.push_back(std::move(row));
             continue;
+        }
+        // The profile-likelihood interval of mu_c at the fit's level: chi^2 + z^2 with
+        // absolute weights, z^2 chi^2/dof without (the errors' scale is then unknown, as for
+        // the standard errors). No upper limit: NA.
+        analysis::MuCProfile profile;
+        if (fit.ok() && fit.dof > 0) {
+            const double z = analysis::detail::normal_quantile(0.5 + 0.5 * options.confidence);
+            const double delta = z * z * (fit.weighted ? 1.0 : fit.reduced_chi2);
+            if (delta > 0)
+                profile = analysis::profile_mu_c(m, y, lo, hi, fit, delta, options);
         }
         const bool se = fit.std_errors_defined;
         row.insert(row.end(),
@@ -426,7 +438,8 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
                     number_or_undefined(fit.dof > 0, fit.reduced_chi2), static_cast<long>(fit.dof),
                     std::string(to_string(fit.residuals)), static_cast<long>(fit.weighted),
                     std::string(to_string(fit.status)), fit.message, excluded,
-                    static_cast<long>(fit.ok())});
+                    static_cast<long>(fit.ok()), number_or_undefined(profile.ok(), profile.low),
+                    number_or_undefined(profile.ok() && !profile.high_open, profile.high)});
         out.rows.push_back(std::move(row));
     }
     return out;

@@ -32,6 +32,7 @@ struct Group {
 struct FrictionRow {
     bool has_fit = false;
     double mu_c = 0, mu_c_err = 0, alpha = 0, alpha_err = 0, t0 = 0;
+    double mu_c_lo = std::nan(""), mu_c_hi = std::nan(""); // profile interval (NA: none)
     bool errors_defined = false;
     long n_runs = 0, n_arrested = 0;
     std::vector<Group> groups;
@@ -79,6 +80,10 @@ std::map<double, FrictionRow> read_rows(const std::vector<std::string>& files) {
                 r.mu_c_err = t.column("se_mu_c")[i];
                 r.alpha_err = t.column("se_alpha")[i];
                 r.errors_defined = !is_undefined(r.mu_c_err) && !is_undefined(r.alpha_err);
+                if (t.find("mu_c_lo") >= 0 && t.find("mu_c_hi") >= 0) {
+                    r.mu_c_lo = t.column("mu_c_lo")[i];
+                    r.mu_c_hi = t.column("mu_c_hi")[i];
+                }
             }
         } else if (t.find("tau_a") >= 0 && t.find("n_arrested") >= 0) { // ensemble output
             const auto& mu_s = t.column("mu_s");
@@ -145,6 +150,8 @@ std::vector<cli::Field> table_row(double mu_s, const FrictionRow& r) {
     const auto [lo, hi] = bracket(r.groups);
     row.push_back(is_undefined(lo) ? cli::Field{cli::Undefined{}} : cli::Field{lo});
     row.push_back(is_undefined(hi) ? cli::Field{cli::Undefined{}} : cli::Field{hi});
+    for (double v : {r.mu_c_lo, r.mu_c_hi})
+        row.push_back(r.has_fit && !is_undefined(v) ? cli::Field{v} : cli::Field{cli::Undefined{}});
     return row;
 }
 
@@ -168,7 +175,8 @@ int body(int argc, char** argv) {
                "mu_c (PRL), its error the standard error of that mean; runs and arrests from\n"
                "ensemble rows; mu_c_bracket_lo/hi: the model-free bracket of mu_c, the measured\n"
                "mu at the largest ratio where at least half the runs arrested by t_max and at\n"
-               "the next larger one, where fewer did.\n\n"
+               "the next larger one, where fewer did; mu_c_lo/hi: powerlaw's profile-likelihood\n"
+               "interval of mu_c (NA: no upper limit, or an older powerlaw table).\n\n"
             << options;
         return cli::kExitOk;
     }
@@ -188,7 +196,8 @@ int body(int argc, char** argv) {
     cli::OutputTable out;
     out.columns = {"mu_s",      "mu_c",           "mu_c_err",       "phi_c",
                    "phi_c_err", "alpha",          "alpha_err",      "t0",
-                   "n_runs",    "n_arrested",     "mu_c_bracket_lo", "mu_c_bracket_hi"};
+                   "n_runs",    "n_arrested",     "mu_c_bracket_lo", "mu_c_bracket_hi",
+                   "mu_c_lo",   "mu_c_hi"};
     for (const auto& [mu_s, r] : rows)
         out.rows.push_back(table_row(mu_s, r));
     const std::string text = format == Format::tsv

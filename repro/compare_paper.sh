@@ -5,7 +5,8 @@
 # it misses), and the precision target: mu_c's 95% half-width <= 0.03, alpha's relative
 # error <= 50%; phi_c within 0.01 of the PRL. The model-free bracket of mu_c (tabulate's
 # mu_c_bracket_lo/hi: the measured mu where at least half the runs arrested by t_max, and at
-# the next ratio, where fewer did) is shown beside the fit.
+# the next ratio, where fewer did) is shown beside the fit, and so is the profile-likelihood
+# interval of mu_c (tabulate's mu_c_lo/hi, docs/statistics.md) when the table has it.
 # PRL values: mu_c = 0.35 (mu_s = 1), ~0.25 (0.065), ~0.12 (0.001); phi_c = 0.59 (1), 0.64
 # (0.001) (text and Fig. 5; 0.065 read "in between"); alpha ~ 1 at the ends, > 1 between
 # (Fig. 5b: read as 1 at mu_s = 0.001 and 1; at 0.065 "> 1").
@@ -32,6 +33,18 @@ function in_range(v, lo, hi) { return (v >= lo && v <= hi) ? "yes" : sprintf("no
     else
         printf "| mu_c | %s | %s | [%.2f, %.2f], half-width <= 0.03 | not determined (%s) | -- | missed |\n", key, paper_mu[key],
             lo_mu[key], hi_mu[key], (num(mc) ? "no error" : "no fit")
+    # The profile-likelihood interval of mu_c (mu_c_lo/hi of powerlaw), asymmetric near the
+    # divergence: in the range when it overlaps the target.
+    if ("mu_c_lo" in col && num(mc) && num($col["mu_c_lo"])) {
+        pl = $col["mu_c_lo"]; ph = $col["mu_c_hi"]
+        if (num(ph))
+            printf "| mu_c, profile interval | %s | %s | [%.2f, %.2f], half-width <= 0.03 | %.3f [%.3f, %.3f] | %s | %.3f: %s |\n", key, paper_mu[key],
+                lo_mu[key], hi_mu[key], mc, pl, ph, (ph >= lo_mu[key] && pl <= hi_mu[key] ? "overlaps" : sprintf("no (by %.3f)", pl > hi_mu[key] ? pl - hi_mu[key] : lo_mu[key] - ph)),
+                (ph - pl) / 2, ((ph - pl) / 2 <= 0.03 ? "met" : "missed")
+        else
+            printf "| mu_c, profile interval | %s | %s | [%.2f, %.2f], half-width <= 0.03 | %.3f [%.3f, no upper limit] | %s | missed |\n", key, paper_mu[key],
+                lo_mu[key], hi_mu[key], mc, pl, (pl <= hi_mu[key] ? "overlaps" : sprintf("no (by %.3f)", pl - hi_mu[key]))
+    }
     bl = $col["mu_c_bracket_lo"]; bh = $col["mu_c_bracket_hi"]
     if (num(bl))
         printf "| mu_c bracket (model-free) | %s | %s | [%.2f, %.2f] | (%.3f, %s) | %s | -- |\n", key, paper_mu[key],

@@ -177,12 +177,12 @@ TEST_F(PostprocessCli, PowerlawLeavesOutPointsPastTheDivergence) {
     ASSERT_EQ(p.code, 0) << p.err;
     EXPECT_NE(p.err.find("left out mu = 0.37"), std::string::npos) << p.err;
     EXPECT_NE(p.out.find("\tok\t"), std::string::npos) << p.out;
-    EXPECT_NE(p.out.find("\t0.37\t1\n"), std::string::npos) << p.out; // excluded, fit_ok
+    EXPECT_NE(p.out.find("\t0.37\t1\t"), std::string::npos) << p.out; // excluded, fit_ok
     const CommandResult all = run("powerlaw --unweighted --keep-all " + in.string());
     ASSERT_EQ(all.code, 0) << all.err;
     EXPECT_EQ(all.err.find("left out"), std::string::npos) << all.err;
     EXPECT_NE(all.out.find("\tdegenerate\t"), std::string::npos) << all.out; // kept: wrecked
-    EXPECT_NE(all.out.find("\tnone\t0\n"), std::string::npos) << all.out;
+    EXPECT_NE(all.out.find("\tnone\t0\tNA\tNA\n"), std::string::npos) << all.out;
     const CommandResult bad = run("powerlaw --min-arrested-fraction 2 " + in.string());
     EXPECT_EQ(bad.code, 2);
     EXPECT_NE(bad.err.find("--min-arrested-fraction"), std::string::npos) << bad.err;
@@ -233,14 +233,39 @@ TEST_F(PostprocessCli, EnsemblePipesIntoPowerlaw) {
     EXPECT_NE(
         table.find(
             "mu_s\tmu_c\tmu_c_err\tphi_c\tphi_c_err\talpha\talpha_err\tt0\tn_runs\tn_arrested\t"
-            "mu_c_bracket_lo\tmu_c_bracket_hi\n"),
+            "mu_c_bracket_lo\tmu_c_bracket_hi\tmu_c_lo\tmu_c_hi\n"),
         std::string::npos);
+    // The profile interval of mu_c holds the estimate, and at mu_s = 1 the truth 0.35.
+    {
+        std::istringstream rows(table);
+        std::string line;
+        int checked = 0;
+        while (std::getline(rows, line)) {
+            if (line.empty() || line[0] == '#' || line.rfind("mu_s", 0) == 0)
+                continue;
+            std::vector<std::string> f;
+            std::istringstream fields(line);
+            for (std::string x; std::getline(fields, x, '\t');)
+                f.push_back(x);
+            ASSERT_EQ(f.size(), 14u) << line;
+            EXPECT_EQ(f[11], "NA") << line; // no upper end of the bracket: every run arrested
+            if (f[12] == "NA" || f[13] == "NA")
+                continue;
+            EXPECT_LE(std::stod(f[12]), std::stod(f[1])) << line;
+            EXPECT_GE(std::stod(f[13]), std::stod(f[1])) << line;
+            if (f[0] == "1") {
+                EXPECT_LE(std::stod(f[12]), 0.35) << line;
+                EXPECT_GE(std::stod(f[13]), 0.35) << line;
+            }
+            ++checked;
+        }
+        EXPECT_GE(checked, 1) << table;
+    }
     // phi_c: every synthetic run has phi = 0.6 (the mean is 0.6 to round-off, its error ~1e-16).
     EXPECT_NE(table.find("\t0.6000000000000"), std::string::npos) << table;
     // 6 x 60 runs, all arrested; so the model-free bracket of mu_c has its lower end at the
-    // largest ratio (mu = 0.35 x 0.925 = 0.32375 at mu_s = 1) and no upper end (NA).
+    // largest ratio (mu = 0.35 x 0.925 = 0.32375 at mu_s = 1) and no upper end (NA, below).
     EXPECT_NE(table.find("\t360\t360\t0.32375"), std::string::npos) << table;
-    EXPECT_NE(table.find("\tNA\n"), std::string::npos) << table;
     const std::string md = std::string(TABULATE_BIN) + " --format markdown " + ensemble.string() +
                            " " + (dir_ / "powerlaw.tsv").string() + " > " +
                            (dir_ / "table.md").string();
@@ -301,6 +326,6 @@ TEST_F(PostprocessCli, TabulateBracketsMuCFromTheOutcomesAlone) {
                             (dir_ / "table.tsv").string();
     ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
     const std::string table = slurp(dir_ / "table.tsv");
-    EXPECT_NE(table.find("\t50\t23\t0.31\t0.41\n"), std::string::npos) << table;
+    EXPECT_NE(table.find("\t50\t23\t0.31\t0.41\tNA\tNA\n"), std::string::npos) << table;
 }
 } // namespace
