@@ -3,8 +3,10 @@
 # tbar = t0 + A (mu_c - mu)^-alpha; (b) Delta = std/mean against mu. Usage: fig4.sh OUT.
 set -euo pipefail
 out="$1"
-# Fitted curves, one per friction (powerlaw.tsv: mu_s, n, mu_c, se, alpha, se, t0, se, A, ...).
-curves=$(awk -F'\t' 'NR > 2 && $16 == "ok" { printf "(x < %s ? %s + %s*(%s - x)**(-%s) : 1/0) with lines dt 2 lw 2 notitle,", $3, $7, $9, $3, $5 }' "$out/powerlaw.tsv")
+# Fitted curves, one per friction, from powerlaw.tsv's columns by name.
+curves=$(awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+    $c["status"] == "ok" { printf "(x < %s ? %s + %s*(%s - x)**(-%s) : 1/0) with lines dt 2 lw 2 notitle,",
+        $c["mu_c"], $c["t0"], $c["A"], $c["mu_c"], $c["alpha"] }' "$out/powerlaw.tsv")
 for kind in png pdf; do
     if [ "$kind" = png ]; then term='pngcairo size 1000,420 font ",11"'; else term='pdfcairo size 10in,4.2in font ",11"'; fi
     gnuplot <<GP
