@@ -215,52 +215,58 @@ struct Candidate {
 // Start: scan mu_c (log-spaced gaps) and alpha; for each pair the model is linear in
 // (t0, A): solve that weighted least-squares problem (weights 1/tbar^2 approximate the
 // relative residuals, 1/sigma^2 are exact for linear ones) and keep the best chi^2.
+// For one gap mu_c - max(mu), every alpha of the scan with (t0, A) solved by weighted linear
+// least squares; the best of them is offered to `best`.
+void scan_alphas_at_gap(const FitSetup& setup, const DivergenceOptions& options, double gap,
+                        Candidate& best) {
+    const Problem& problem = setup.problem;
+    const std::size_t n = problem.mu.size();
+    std::vector<double> x(problem.p());
+    for (int a = 0; a < 30; ++a) {
+        const double alpha = 0.05 * std::pow(options.alpha_max / 0.05, a / 29.0);
+        double s_w = 0, s_u = 0, s_uu = 0, s_y = 0, s_uy = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double u = std::pow(problem.mu_max + gap - problem.mu[i], -alpha);
+            const double w = options.residuals == DivergenceResiduals::relative
+                                 ? 1.0 / (problem.y[i] * problem.y[i])
+                                 : 1.0 / (problem.sigma[i] * problem.sigma[i]);
+            s_w += w;
+            s_u += w * u;
+            s_uu += w * u * u;
+            s_y += w * problem.y[i];
+            s_uy += w * u * problem.y[i];
+        }
+        double t0 = options.t0_value, A;
+        if (problem.fit_t0) {
+            const double det = s_w * s_uu - s_u * s_u;
+            if (!(std::abs(det) > 0.0))
+                continue;
+            t0 = std::clamp((s_uu * s_y - s_u * s_uy) / det, 0.0, 0.999 * problem.y_min);
+        }
+        A = (s_uy - t0 * s_u) / s_uu;
+        if (!(A > 0.0) || !std::isfinite(A))
+            continue;
+        x[0] = std::log(gap);
+        x[1] = alpha;
+        x[2] = std::clamp(std::log(A), setup.lower[2], setup.upper[2]);
+        if (problem.fit_t0)
+            x[3] = t0 / problem.y_min;
+        best.consider(x, problem.chi2(x.data()));
+    }
+}
+
 Candidate scan_start(const FitSetup& setup, const DivergenceOptions& options) {
     const Problem& problem = setup.problem;
-    const std::size_t n = problem.mu.size(), p = problem.p();
     const double span = problem.mu_max - *std::min_element(problem.mu.begin(), problem.mu.end());
     Candidate best;
-    std::vector<double> x(p);
-    for (int g = 0; g < 40; ++g) {
-        const double gap = span * std::pow(10.0, -6.0 + 8.0 * g / 39.0);
-        for (int a = 0; a < 30; ++a) {
-            const double alpha = 0.05 * std::pow(options.alpha_max / 0.05, a / 29.0);
-            double s_w = 0, s_u = 0, s_uu = 0, s_y = 0, s_uy = 0;
-            for (std::size_t i = 0; i < n; ++i) {
-                const double u = std::pow(problem.mu_max + gap - problem.mu[i], -alpha);
-                const double w = options.residuals == DivergenceResiduals::relative
-                                     ? 1.0 / (problem.y[i] * problem.y[i])
-                                     : 1.0 / (problem.sigma[i] * problem.sigma[i]);
-                s_w += w;
-                s_u += w * u;
-                s_uu += w * u * u;
-                s_y += w * problem.y[i];
-                s_uy += w * u * problem.y[i];
-            }
-            double t0 = options.t0_value, A;
-            if (problem.fit_t0) {
-                const double det = s_w * s_uu - s_u * s_u;
-                if (!(std::abs(det) > 0.0))
-                    continue;
-                t0 = std::clamp((s_uu * s_y - s_u * s_uy) / det, 0.0, 0.999 * problem.y_min);
-            }
-            A = (s_uy - t0 * s_u) / s_uu;
-            if (!(A > 0.0) || !std::isfinite(A))
-                continue;
-            x[0] = std::log(gap);
-            x[1] = alpha;
-            x[2] = std::clamp(std::log(A), setup.lower[2], setup.upper[2]);
-            if (problem.fit_t0)
-                x[3] = t0 / problem.y_min;
-            best.consider(x, problem.chi2(x.data()));
-        }
-    }
+    for (int g = 0; g < 40; ++g)
+        scan_alphas_at_gap(setup, options, span * std::pow(10.0, -6.0 + 8.0 * g / 39.0), best);
     return best;
 }
 
 // The chi^2 of the model at ln(mu_c - max mu) = log_gap, minimised over (alpha, ln A[, t0])
-// by BOBYQA from the better of `warm` and an alpha scan at that gap (for each alpha the model
-// is linear in t0 and A, as in scan_start). x: the full internal vector.
+// by BOBYQA from the better of `warm` and scan_start's alpha scan at that gap. x: the full
+// internal vector.
 struct ProfilePoint {
     std::vector<double> x;
     double chi2 = std::numeric_limits<double>::max();
@@ -287,35 +293,8 @@ ProfilePoint profile_at(const FitSetup& setup, const DivergenceOptions& options,
     std::vector<double> x = warm;
     x[0] = log_gap;
     start.consider(x, problem.chi2(x.data()));
-    const double gap = std::exp(log_gap);
-    for (int a = 0; a < 30; ++a) {
-        const double alpha = 0.05 * std::pow(options.alpha_max / 0.05, a / 29.0);
-        double s_w = 0, s_u = 0, s_uu = 0, s_y = 0, s_uy = 0;
-        for (std::size_t i = 0; i < problem.mu.size(); ++i) {
-            const double u = std::pow(problem.mu_max + gap - problem.mu[i], -alpha);
-            const double w = 1.0 / (problem.y[i] * problem.y[i]);
-            s_w += w;
-            s_u += w * u;
-            s_uu += w * u * u;
-            s_y += w * problem.y[i];
-            s_uy += w * u * problem.y[i];
-        }
-        double t0 = options.t0_value;
-        if (problem.fit_t0) {
-            const double det = s_w * s_uu - s_u * s_u;
-            if (!(std::abs(det) > 0.0))
-                continue;
-            t0 = std::clamp((s_uu * s_y - s_u * s_uy) / det, 0.0, 0.999 * problem.y_min);
-        }
-        const double A = (s_uy - t0 * s_u) / s_uu;
-        if (!(A > 0.0) || !std::isfinite(A))
-            continue;
-        x[1] = alpha;
-        x[2] = std::clamp(std::log(A), setup.lower[2], setup.upper[2]);
-        if (problem.fit_t0)
-            x[3] = t0 / problem.y_min;
-        start.consider(x, problem.chi2(x.data()));
-    }
+    scan_alphas_at_gap(setup, options, std::exp(log_gap), start);
+    start.x[0] = log_gap; // the scan's ln(exp(log_gap)) may differ in the last bit
     HeldGap held{&problem, log_gap, start.x};
     nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(p - 1));
     opt.set_lower_bounds(std::vector<double>(setup.lower.begin() + 1, setup.lower.end()));
