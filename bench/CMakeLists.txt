@@ -9,3 +9,7 @@ target_link_libraries(bench_bootstrap PRIVATE flowarrest::analysis OpenMP::OpenM
 add_executable(quench_bias quench_bias.cpp)
 target_link_libraries(quench_bias PRIVATE flowarrest::sim OpenMP::OpenMP_CXX flowarrest_warnings
     flowarrest_optimise)
+
+add_executable(shear_rheology shear_rheology.cpp)
+target_link_libraries(shear_rheology PRIVATE flowarrest::sim OpenMP::OpenMP_CXX flowarrest_warnings
+    flowarrest_optimise)

@@ -5,6 +5,7 @@
 //
 //   bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] [--seed SEED]
 //              [--driver prescribed|stress] [--kernel compact|reference]
+#include "bench/standard_scene.hpp"
 #include "sim/arrest_run.hpp"
 #include "sim/cell_driver.hpp"
 #include "sim/cell_dynamics.hpp"
@@ -101,40 +102,10 @@ int main(int argc, char** argv) {
     std::puts("N\tmu_s\tthreads\tsteps\tseconds\tparticle_steps_per_s\tneighbor_rebuilds\t"
               "contacts_per_particle");
     for (int rep = 0; rep < o.repeat; ++rep) {
-        Particles particles = make_polydisperse({o.n, 0.1, 1.0}, o.seed);
-        const double phi_insert = 0.10, phi_dense = 0.600;
-        const Cell cell = Cell::cube(cube_edge_for_packing_fraction(particles, phi_insert));
-        random_insertion(particles, cell, o.seed + 1);
-
-        SimulationParams params;
-        params.contact.k_n = 1.0;
-        params.contact.k_t = 2.0 / 7.0;
-        params.contact.gamma_n = 0.5;
-        params.contact.gamma_t = 0.25;
-        params.contact.mu_s = 0.0; // frictionless preparation
-        params.dt = 0.02;
-        params.skin = 0.2;
-
-        // Affine compression phi 0.10 -> 0.600 in 10000 steps: ln(V0/V1) = 3 rate T.
-        const long compress_steps = 10000;
-        const double rate = std::log(phi_dense / phi_insert) / (3.0 * compress_steps * params.dt);
-        Simulation sim(
-            std::move(particles), cell, params,
-            std::make_unique<PrescribedDeformation>(PrescribedDeformation::isotropic(-rate)));
-        sim.set_force_kernel(o.kernel == "compact" ? ForceKernel::compact
-                                                   : ForceKernel::reference);
-        sim.set_potential_energy(false); // as a run (and LAMMPS between thermo steps)
-        sim.run(compress_steps);
-        sim.set_driver(std::make_unique<PrescribedDeformation>(PrescribedDeformation::none()));
-        sim.set_drag(0.05);
-        sim.run(2000);
-        sim.set_drag(0.0);
-
-        ContactParams sheared = params.contact;
-        sheared.mu_s = o.mu_s;
-        sim.set_contact_params(sheared);
-        sim.set_driver(
-            std::make_unique<PrescribedDeformation>(PrescribedDeformation::simple_shear_xy(1e-3)));
+        std::unique_ptr<Simulation> scene = flowarrest::bench::prepare_standard_scene(
+            o.n, o.mu_s, o.seed,
+            o.kernel == "compact" ? ForceKernel::compact : ForceKernel::reference);
+        Simulation& sim = *scene;
         sim.run(1000);
         if (o.driver == "stress") {
             // The cost of stress control: the same sheared state, now driven by the

@@ -25,6 +25,11 @@ foreach(t collision conservation skewed_cell determinism stress_control checkpoi
     flowarrest_test(${t}_test physics/${t}_test.cpp)
     target_link_libraries(${t}_test PRIVATE flowarrest_test_support)
 endforeach()
+# Issue 12's cross-check against LAMMPS: the bench scene (bench/standard_scene.hpp) and the
+# LAMMPS reference values (tests/data/lammps_rheology.tsv).
+flowarrest_test(lammps_rheology_test physics/lammps_rheology_test.cpp)
+target_compile_definitions(lammps_rheology_test PRIVATE
+    FLOWARREST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # The checkpoint test edits a run file to look like one written by an older version.
 target_include_directories(checkpoint_test SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(checkpoint_test PRIVATE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
