@@ -20,6 +20,7 @@ namespace {
 
 struct Estimate {
     double mean = 0, se = 0;
+    double sd = 0; // LAMMPS only: the spread of one run about the mean (other packings)
 };
 
 struct Rheology {
@@ -53,40 +54,41 @@ Rheology block_average(const std::vector<std::array<double, 3>>& rows) {
     return {e[0], e[1], e[3], e[2]};
 }
 
-// The LAMMPS row for (N, mu_s, erate): p, shear stress, mu, Z with their errors.
-Rheology lammps_reference(long n, double mu_s, double erate, double* strain_to) {
+// The LAMMPS row for (N, mu_s, erate): p, shear stress, mu and Z, each the mean over runs on
+// independent packings with its standard error and the run-to-run standard deviation.
+Rheology lammps_reference(long n, double mu_s, double erate) {
     std::ifstream in(std::string(FLOWARREST_TEST_DATA_DIR) + "/lammps_rheology.tsv");
     std::string line;
     while (std::getline(in, line)) {
         if (line.empty() || line[0] == '#' || line.rfind("N\t", 0) == 0)
             continue;
         std::istringstream row(line);
-        long rn;
+        long rn, runs;
         double rmu, rrate, from, to;
         Rheology r;
-        row >> rn >> rmu >> rrate >> from >> to >> r.p.mean >> r.p.se >> r.shear.mean >>
-            r.shear.se >> r.mu.mean >> r.mu.se >> r.z.mean >> r.z.se;
-        if (rn == n && rmu == mu_s && rrate == erate) {
-            *strain_to = to;
+        row >> rn >> rmu >> rrate >> from >> to >> runs;
+        for (Estimate* e : {&r.p, &r.shear, &r.mu, &r.z})
+            row >> e->mean >> e->se >> e->sd;
+        if (rn == n && rmu == mu_s && rrate == erate)
             return r;
-        }
     }
     ADD_FAILURE() << "no LAMMPS row for N " << n << ", mu_s " << mu_s << ", erate " << erate;
     return {};
 }
 
 void expect_agreement(const char* name, const Estimate& ours, const Estimate& lammps) {
-    // Two independent samples of one steady state: their difference has the combined error;
-    // 3 of it is a 0.3% false alarm for Gaussian block means.
-    const double tolerance = 3.0 * std::hypot(ours.se, lammps.se);
-    std::printf("%s: flowarrest %.5g +- %.2g, LAMMPS %.5g +- %.2g, z %+.2f\n", name, ours.mean,
-                ours.se, lammps.mean, lammps.se, (ours.mean - lammps.mean) / std::hypot(ours.se, lammps.se));
-    EXPECT_NEAR(ours.mean, lammps.mean, tolerance) << name;
+    // One run of ours on its own packing against LAMMPS' mean over its packings: their
+    // difference has the variance of one run about the mean (LAMMPS' run-to-run spread, which
+    // holds its runs' own noise), of LAMMPS' mean, and of our shorter run's noise. 3 of it is
+    // a 0.3% false alarm for Gaussian errors.
+    const double sigma = std::sqrt(lammps.sd * lammps.sd + lammps.se * lammps.se + ours.se * ours.se);
+    std::printf("%s: flowarrest %.5g +- %.2g, LAMMPS %.5g +- %.2g (one run +- %.2g), z %+.2f\n", name,
+                ours.mean, ours.se, lammps.mean, lammps.se, lammps.sd, (ours.mean - lammps.mean) / sigma);
+    EXPECT_NEAR(ours.mean, lammps.mean, 3.0 * sigma) << name;
 }
 
 void compare_with_lammps(long n, double mu_s, double erate, double strain_to) {
-    double lammps_strain_to = 0;
-    const Rheology lammps = lammps_reference(n, mu_s, erate, &lammps_strain_to);
+    const Rheology lammps = lammps_reference(n, mu_s, erate);
     const double skip = 0.5; // the start-up of the shear flow, left out as in the reference
     std::unique_ptr<Simulation> sim =
         flowarrest::bench::prepare_standard_scene(n, mu_s, 1, ForceKernel::compact, erate);
@@ -113,7 +115,7 @@ void compare_with_lammps(long n, double mu_s, double erate, double strain_to) {
 } // namespace
 
 TEST(LammpsRheology, FrictionalSteadyShearStressesAgree) {
-    // N = 1000, mu_s = 0.5, rate 1e-3, strain 0.5 to 3 here (LAMMPS: 0.5 to 10).
+    // N = 1000, mu_s = 0.5, rate 1e-3, strain 0.5 to 3 here (LAMMPS: 0.5 to 5, 4 packings).
     compare_with_lammps(1000, 0.5, 1e-3, 3.0);
 }
 
