@@ -5,7 +5,9 @@
 //
 //   bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] [--seed SEED]
 //              [--driver prescribed|stress] [--kernel compact|reference]
+#include "bench/bench_cli.hpp"
 #include "bench/standard_scene.hpp"
+
 #include "sim/arrest_run.hpp"
 #include "sim/cell_driver.hpp"
 #include "sim/cell_dynamics.hpp"
@@ -19,6 +21,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -38,20 +41,16 @@ struct Options {
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
-    std::fprintf(stderr, "bench_core: error: %s\n", message.c_str());
-    std::exit(2);
+    flowarrest::bench::usage_error("bench_core", message);
 }
 
 Options parse(int argc, char** argv) {
     Options o;
-    for (int k = 1; k < argc; ++k) {
-        const std::string arg = argv[k];
-        auto value = [&]() -> std::string {
-            if (k + 1 >= argc)
-                usage_error(arg + " needs a value");
-            return argv[++k];
-        };
-        try {
+    flowarrest::bench::parse_options(
+        argc, argv, "bench_core",
+        "bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] "
+        "[--seed SEED] [--driver prescribed|stress] [--kernel compact|reference]",
+        [&](const std::string& arg, const std::function<std::string()>& value) {
             if (arg == "--n")
                 o.n = std::stol(value());
             else if (arg == "--mu-s")
@@ -68,16 +67,10 @@ Options parse(int argc, char** argv) {
                 o.driver = value();
             else if (arg == "--kernel")
                 o.kernel = value();
-            else if (arg == "--help") {
-                std::puts("bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] "
-                          "[--seed SEED] [--driver prescribed|stress] [--kernel compact|reference]");
-                std::exit(0);
-            } else
-                usage_error("unknown option " + arg);
-        } catch (const std::logic_error&) {
-            usage_error("bad value for " + arg);
-        }
-    }
+            else
+                return false;
+            return true;
+        });
     if (o.n <= 0)
         usage_error("--n must be > 0");
     if (o.threads <= 0)
@@ -131,14 +124,15 @@ int main(int argc, char** argv) {
         std::printf("%ld\t%.17g\t%d\t%ld\t%.6f\t%.6e\t%ld\t%.4f\n", o.n, o.mu_s, o.threads, o.steps,
                     seconds, throughput, sim.neighbor_rebuilds() - rebuilds_before, z);
         std::fflush(stdout);
-        std::fprintf(
-            stderr,
-            "bench_core: kernel %s; driver %s; phi %.4f; listed pairs per particle %.3f; seconds in forces "
-            "%.3f, neighbors %.3f, integration %.3f\n",
-            o.kernel.c_str(), o.driver.c_str(), packing_fraction(sim.particles(), sim.cell()),
-            static_cast<double>(sim.pairs().size()) / static_cast<double>(o.n),
-            after.forces - before.forces, after.neighbors - before.neighbors,
-            after.integration - before.integration);
+        std::fprintf(stderr,
+                     "bench_core: kernel %s; driver %s; phi %.4f; listed pairs per particle %.3f; "
+                     "seconds in forces "
+                     "%.3f, neighbors %.3f, integration %.3f\n",
+                     o.kernel.c_str(), o.driver.c_str(),
+                     packing_fraction(sim.particles(), sim.cell()),
+                     static_cast<double>(sim.pairs().size()) / static_cast<double>(o.n),
+                     after.forces - before.forces, after.neighbors - before.neighbors,
+                     after.integration - before.integration);
     }
     return 0;
 }

@@ -6,7 +6,9 @@
 //
 //   shear_rheology [--n N] [--mu-s MU] [--seed SEED] [--erate RATE] [--strain GAMMA]
 //                  [--sample STEPS] [--threads T]
+#include "bench/bench_cli.hpp"
 #include "bench/standard_scene.hpp"
+
 #include "sim/observables.hpp"
 
 #include <omp.h>
@@ -14,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 
 using namespace flowarrest::sim;
@@ -31,20 +34,16 @@ struct Options {
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
-    std::fprintf(stderr, "shear_rheology: error: %s\n", message.c_str());
-    std::exit(2);
+    flowarrest::bench::usage_error("shear_rheology", message);
 }
 
 Options parse(int argc, char** argv) {
     Options o;
-    for (int k = 1; k < argc; ++k) {
-        const std::string arg = argv[k];
-        auto value = [&]() -> std::string {
-            if (k + 1 >= argc)
-                usage_error(arg + " needs a value");
-            return argv[++k];
-        };
-        try {
+    flowarrest::bench::parse_options(
+        argc, argv, "shear_rheology",
+        "shear_rheology [--n N] [--mu-s MU] [--seed SEED] [--erate RATE] "
+        "[--strain GAMMA] [--sample STEPS] [--threads T]",
+        [&](const std::string& arg, const std::function<std::string()>& value) {
             if (arg == "--n")
                 o.n = std::stol(value());
             else if (arg == "--mu-s")
@@ -59,16 +58,10 @@ Options parse(int argc, char** argv) {
                 o.sample = std::stol(value());
             else if (arg == "--threads")
                 o.threads = std::stoi(value());
-            else if (arg == "--help") {
-                std::puts("shear_rheology [--n N] [--mu-s MU] [--seed SEED] [--erate RATE] "
-                          "[--strain GAMMA] [--sample STEPS] [--threads T]");
-                std::exit(0);
-            } else
-                usage_error("unknown option " + arg);
-        } catch (const std::logic_error&) {
-            usage_error("bad value for " + arg);
-        }
-    }
+            else
+                return false;
+            return true;
+        });
     if (o.n <= 0)
         usage_error("--n must be > 0");
     if (!(o.mu_s >= 0))
@@ -89,8 +82,8 @@ Options parse(int argc, char** argv) {
 int main(int argc, char** argv) {
     const Options o = parse(argc, argv);
     omp_set_num_threads(o.threads);
-    std::unique_ptr<Simulation> sim =
-        flowarrest::bench::prepare_standard_scene(o.n, o.mu_s, o.seed, ForceKernel::compact, o.erate);
+    std::unique_ptr<Simulation> sim = flowarrest::bench::prepare_standard_scene(
+        o.n, o.mu_s, o.seed, ForceKernel::compact, o.erate);
     const double dt = sim->params().dt;
     const long steps = std::lround(o.strain / (o.erate * dt));
     std::puts("step\tstrain\tp\tshear_stress\tmu\tZ\tphi");

@@ -2,6 +2,7 @@
 // contact model, time step and preparation protocol; reference values in
 // tests/data/lammps_rheology.tsv, made by bench/rheology_vs_lammps.sh, docs/core.md).
 #include "bench/standard_scene.hpp"
+
 #include "sim/observables.hpp"
 
 #include <gtest/gtest.h>
@@ -81,9 +82,11 @@ void expect_agreement(const char* name, const Estimate& ours, const Estimate& la
     // difference has the variance of one run about the mean (LAMMPS' run-to-run spread, which
     // holds its runs' own noise), of LAMMPS' mean, and of our shorter run's noise. 3 of it is
     // a 0.3% false alarm for Gaussian errors.
-    const double sigma = std::sqrt(lammps.sd * lammps.sd + lammps.se * lammps.se + ours.se * ours.se);
-    std::printf("%s: flowarrest %.5g +- %.2g, LAMMPS %.5g +- %.2g (one run +- %.2g), z %+.2f\n", name,
-                ours.mean, ours.se, lammps.mean, lammps.se, lammps.sd, (ours.mean - lammps.mean) / sigma);
+    const double sigma =
+        std::sqrt(lammps.sd * lammps.sd + lammps.se * lammps.se + ours.se * ours.se);
+    std::printf("%s: flowarrest %.5g +- %.2g, LAMMPS %.5g +- %.2g (one run +- %.2g), z %+.2f\n",
+                name, ours.mean, ours.se, lammps.mean, lammps.se, lammps.sd,
+                (ours.mean - lammps.mean) / sigma);
     EXPECT_NEAR(ours.mean, lammps.mean, 3.0 * sigma) << name;
 }
 
