@@ -126,8 +126,7 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
         std::fprintf(stderr,
                      "bench_core: kernel %s; driver %s; phi %.4f; listed pairs per particle %.3f; "
-                     "seconds in forces "
-                     "%.3f, neighbors %.3f, integration %.3f\n",
+                     "seconds in forces %.3f, neighbors %.3f, integration %.3f\n",
                      o.kernel.c_str(), o.driver.c_str(),
                      packing_fraction(sim.particles(), sim.cell()),
                      static_cast<double>(sim.pairs().size()) / static_cast<double>(o.n),

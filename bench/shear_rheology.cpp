@@ -91,13 +91,11 @@ int main(int argc, char** argv) {
         const long chunk = std::min(o.sample, steps - done);
         sim->run(chunk);
         done += chunk;
-        const Mat3& w = sim->force_sums().virial;
-        const double volume = sim->cell().volume();
-        const double p = w.trace() / (3.0 * volume);
-        const double shear = -0.5 * (w(0, 1) + w(1, 0)) / volume;
+        const flowarrest::bench::ContactStressSample c =
+            flowarrest::bench::sample_contact_stress(*sim);
         std::printf("%ld\t%.6f\t%.9e\t%.9e\t%.6f\t%.4f\t%.6f\n", done,
-                    o.erate * dt * static_cast<double>(done), p, shear, p > 0 ? shear / p : 0.0,
-                    coordination_number(sim->force_sums().contacts, sim->particles().size()),
+                    o.erate * dt * static_cast<double>(done), c.p, c.shear,
+                    c.p > 0 ? c.shear / c.p : 0.0, c.z,
                     packing_fraction(sim->particles(), sim->cell()));
     }
     return 0;

@@ -5,6 +5,7 @@
 // erate (fix deform xy erate remap v there, SLLOD here). Shared by bench_core (throughput) and
 // shear_rheology (the stresses of the same scene against LAMMPS').
 #include "sim/cell_driver.hpp"
+#include "sim/observables.hpp"
 #include "sim/preparation.hpp"
 #include "sim/simulation.hpp"
 
@@ -58,6 +59,19 @@ inline std::unique_ptr<sim::Simulation> prepare_standard_scene(long n, double mu
     sim->set_driver(
         std::make_unique<PrescribedDeformation>(PrescribedDeformation::simple_shear_xy(erate)));
     return sim;
+}
+
+// What a steady-shear run samples, as LAMMPS' compute pressure NULL virial does: the contact
+// (virial) stress only, compressive-positive, so a positive shear rate has shear = -sigma_xy.
+struct ContactStressSample {
+    double p = 0, shear = 0, z = 0; // pressure, shear stress, contacts per particle
+};
+
+inline ContactStressSample sample_contact_stress(const sim::Simulation& sim) {
+    const sim::Mat3& w = sim.force_sums().virial;
+    const double volume = sim.cell().volume();
+    return {w.trace() / (3.0 * volume), -0.5 * (w(0, 1) + w(1, 0)) / volume,
+            sim::coordination_number(sim.force_sums().contacts, sim.particles().size())};
 }
 
 } // namespace flowarrest::bench

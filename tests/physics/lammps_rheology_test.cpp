@@ -3,8 +3,6 @@
 // tests/data/lammps_rheology.tsv, made by bench/rheology_vs_lammps.sh, docs/core.md).
 #include "bench/standard_scene.hpp"
 
-#include "sim/observables.hpp"
-
 #include <gtest/gtest.h>
 
 #include <array>
@@ -103,10 +101,9 @@ void compare_with_lammps(long n, double mu_s, double erate, double strain_to) {
         done += sample;
         if (erate * dt * static_cast<double>(done) < skip)
             continue;
-        const Mat3& w = sim->force_sums().virial;
-        const double volume = sim->cell().volume();
-        rows.push_back({w.trace() / (3.0 * volume), -0.5 * (w(0, 1) + w(1, 0)) / volume,
-                        coordination_number(sim->force_sums().contacts, sim->particles().size())});
+        const flowarrest::bench::ContactStressSample c =
+            flowarrest::bench::sample_contact_stress(*sim);
+        rows.push_back({c.p, c.shear, c.z});
     }
     const Rheology ours = block_average(rows);
     expect_agreement("p", ours.p, lammps.p);
