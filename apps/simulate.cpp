@@ -249,6 +249,10 @@ int body(int argc, char** argv) {
 
     PreparedRun prepared = prepare_run(options);
     sim::ArrestRun& run = *prepared.run;
+    // After the run is known to be valid, so that bad input still gets one line.
+    for (const std::string& name : options.preset_shadowed())
+        std::cerr << "simulate: note: --preset " << run.config().preset << " would set --"
+                  << name << "; the scene or the command line gives it, and that value is used\n";
     std::unique_ptr<sim::XyzDump> dump;
     if (vm.count("dump")) {
         dump = std::make_unique<sim::XyzDump>(vm["dump"].as<std::string>());

@@ -216,6 +216,8 @@ void SimulateOptions::finish() {
             throw ConfigError("--preset must be fast, default or paper (got '" + name + "')");
         std::vector<std::string> tokens;
         for (const auto& [k, v] : p->values) {
+            if (given(k))
+                preset_shadowed_.push_back(k);
             tokens.push_back("--" + k);
             tokens.push_back(v);
         }

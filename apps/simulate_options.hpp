@@ -41,6 +41,10 @@ class SimulateOptions {
     const boost::program_options::options_description& model() const { return model_; }
     sim::RunConfig& config() { return config_; }
     const sim::RunConfig& config() const { return config_; }
+    // After finish(): the options the preset would have set that the scene or the command
+    // line gave instead (their value wins), for a note on stderr: a preset shadowed by a
+    // scene file is otherwise silent.
+    const std::vector<std::string>& preset_shadowed() const { return preset_shadowed_; }
 
   private:
     sim::RunConfig config_;
@@ -48,6 +52,7 @@ class SimulateOptions {
     boost::program_options::options_description general_;
     boost::program_options::options_description model_;
     boost::program_options::variables_map vm_;
+    std::vector<std::string> preset_shadowed_;
 };
 
 // The presets of --preset: a name, what it is for, and the option values it sets.

@@ -11,7 +11,10 @@
 # towards a gas, phi 0.33 at I = 1.3).
 #   bash bench/mu_of_i.sh OUT_DIR MU_S RATIO...     (env: SEEDS="1 2", T_MAX=12000, SKIP=4000,
 #                                                    N=1000, I_MAX=0.5,
-#                                                    SCENE=data/scenes/laptop.ini)
+#                                                    SCENE=data/scenes/laptop.ini,
+#                                                    OPTIONS="--gamma-n 0.609", TAG=en0.5)
+# OPTIONS are passed to every simulate run (a variant of the scene); TAG names the variant's
+# files, so that variants share OUT_DIR without mixing.
 # Resumable: a run whose time series exists in OUT_DIR is not run again.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,26 +29,29 @@ skip=${SKIP:-4000}
 i_max=${I_MAX:-0.5}
 n=${N:-1000}
 scene=${SCENE:-$root/data/scenes/laptop.ini}
+options=${OPTIONS:-}
+tag=${TAG:+_$TAG}
+[ -z "$options" ] || [ -n "$tag" ] || { echo "mu_of_i.sh: OPTIONS given without a TAG" >&2; exit 2; }
 p_a=1e-4
 mkdir -p "$out"
 for ratio in "$@"; do
     tau=$(awk -v r="$ratio" -v p="$p_a" 'BEGIN {printf "%.6g", r * p}')
     for seed in $seeds; do
-        base="$out/mu${mu_s}_ratio${ratio}_n${n}_seed${seed}"
+        base="$out/mu${mu_s}${tag}_ratio${ratio}_n${n}_seed${seed}"
         [ -s "$base.tsv" ] && continue
         "$bin/simulate" --scene "$scene" --n "$n" --mu-s "$mu_s" --tau "$tau" --seed "$seed" \
-            --t-max "$t_max" --sampling linear --sample-interval 20 --timeseries "$base.series.tmp" \
+            --t-max "$t_max" $options --sampling linear --sample-interval 20 --timeseries "$base.series.tmp" \
             > "$base.record.tmp"
         mv "$base.series.tmp" "$base.series.tsv"
         mv "$base.record.tmp" "$base.tsv"
     done
 done
-table="$out/mu_of_i_mu${mu_s}_n${n}.tsv"
+table="$out/mu_of_i_mu${mu_s}${tag}_n${n}.tsv"
 {
     printf 'ratio\tseed\tarrested\tI\tI_se\tphi\tmu_measured\tp\tsamples\n'
     for ratio in "$@"; do
         for seed in $seeds; do
-            base="$out/mu${mu_s}_ratio${ratio}_n${n}_seed${seed}"
+            base="$out/mu${mu_s}${tag}_ratio${ratio}_n${n}_seed${seed}"
             arrested=$(cut -f6 "$base.tsv")
             # mean over t >= skip; the error of I from 10 consecutive blocks
             awk -F'\t' -v skip="$skip" -v r="$ratio" -v s="$seed" -v a="$arrested" '

@@ -6,7 +6,13 @@ SCALE ?= smoke
 ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))/..)
 BIN ?= $(ROOT)/build/bin
 include $(ROOT)/repro/scales/$(SCALE).mk
-OUT := $(ROOT)/repro/out/$(SCALE)
+# PRESET=fast|default|paper: simulate's --preset for every run of the scale (a setting the scale
+# or its scene gives wins, and simulate says so on stderr), with its own outputs in
+# repro/out/$(SCALE)-$(PRESET)/; `make -C repro SCALE=laptop PRESET=fast` is the laptop scale
+# at the fast preset's time step (docs/speed-accuracy.md).
+PRESET ?=
+OUT := $(ROOT)/repro/out/$(SCALE)$(if $(PRESET),-$(PRESET))
+RUN_OPTIONS := $(if $(PRESET),--preset $(PRESET)) $(SIM_OPTIONS)
 
 # run files: $(OUT)/runs/<friction>/<tau>/<seed>.tsv
 # SEEDS_<friction>_<tau>, else SEEDS_<friction>, else SEEDS: the seeds of a stress (more near
@@ -37,7 +43,7 @@ $(OUT)/runs/$(1)/parameters: ;
 else
 $(OUT)/runs/$(1)/parameters: FORCE
 	@mkdir -p $$(@D)
-	@printf 'scene=%s n=%s t_max=%s mu_s=%s options=%s\n' '$(SCENE)' '$(N)' '$(T_MAX)' '$(MU_S_$(1))' '$(SIM_OPTIONS)' > $$@.new
+	@printf 'scene=%s n=%s t_max=%s mu_s=%s options=%s\n' '$(SCENE)' '$(N)' '$(T_MAX)' '$(MU_S_$(1))' '$(strip $(RUN_OPTIONS))' > $$@.new
 	@if cmp -s $$@.new $$@; then rm $$@.new; else mv $$@.new $$@; fi
 endif
 endef
@@ -49,7 +55,7 @@ stamps: $(STAMPS)
 # simulate's exit code); the Slurm back end runs exactly these lines, read from `make -n`.
 define RUN_RULE
 $(OUT)/runs/$(1)/$(2)/%.tsv: $(OUT)/runs/$(1)/parameters $(SCENE)
-	bash $(ROOT)/repro/run_one.sh $$@ $(OUT)/runs/$(1)/parameters $(SCENE) $(BIN) -- --scene $(SCENE) --n $(N) --mu-s $(MU_S_$(1)) --tau $(2) --seed $$* --t-max $(T_MAX) $(SIM_OPTIONS)
+	bash $(ROOT)/repro/run_one.sh $$@ $(OUT)/runs/$(1)/parameters $(SCENE) $(BIN) -- --scene $(SCENE) --n $(N) --mu-s $(MU_S_$(1)) --tau $(2) --seed $$* --t-max $(T_MAX) $(RUN_OPTIONS)
 endef
 $(foreach f,$(FRICTIONS),$(foreach t,$(TAUS_$(f)),$(eval $(call RUN_RULE,$(f),$(t)))))
 
@@ -141,7 +147,7 @@ ADAPTIVE_OPTIONS ?=
 P_A ?= 1e-4
 .PHONY: adaptive
 adaptive:
-	bash $(ROOT)/repro/campaign.sh $(OUT)/adaptive $(BIN) $(SCENE) $(N) $(MU_S_$(ADAPTIVE_FRICTION)) $(P_A) $(JOBS) '$(SIM_OPTIONS)' '--run-t-max $(T_MAX) $(ADAPTIVE_OPTIONS)'
+	bash $(ROOT)/repro/campaign.sh $(OUT)/adaptive $(BIN) $(SCENE) $(N) $(MU_S_$(ADAPTIVE_FRICTION)) $(P_A) $(JOBS) '$(strip $(RUN_OPTIONS))' '--run-t-max $(T_MAX) $(ADAPTIVE_OPTIONS)'
 
 # The cluster back end (repro/slurm.sh; docs/reproduction.md, "On a cluster").
 slurm:

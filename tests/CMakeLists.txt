@@ -93,3 +93,8 @@ add_test(NAME CampaignDriver.PlansRunsLogsAndResumes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/campaign_driver_test.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:simulate>)
 set_tests_properties(CampaignDriver.PlansRunsLogsAndResumes PROPERTIES TIMEOUT 600)
+# make -C repro PRESET=fast: the preset reaches every run and its own output directory.
+add_test(NAME ReproPreset.EveryRunOfTheScaleGetsThePreset
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/repro_preset_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE_DIR:simulate>)
+set_tests_properties(ReproPreset.EveryRunOfTheScaleGetsThePreset PROPERTIES TIMEOUT 300)

@@ -284,13 +284,17 @@ TEST_F(SimulateCli, PresetsFillWhatNeitherTheSceneNorTheCommandLineGave) {
     EXPECT_EQ(p["dt"], "0.02");
     // fast changes dt; a scene's dt wins over it, the command line over both.
     const fs::path scene = file("dt.ini", "dt = 0.03\nn = 100\n");
-    ASSERT_EQ(run("--preset fast --t-max 10 --n 100 --timeseries " + series.string()).code, 0);
+    const Result fast = run("--preset fast --t-max 10 --n 100 --timeseries " + series.string());
+    ASSERT_EQ(fast.code, 0);
     EXPECT_NE(parameters_of(series)["dt"], "0.02");
-    ASSERT_EQ(run("--scene " + scene.string() + " --preset fast --t-max 10 --timeseries " +
-                  series.string())
-                  .code,
-              0);
+    EXPECT_EQ(fast.err.find("note"), std::string::npos) << fast.err;
+    // A shadowed preset value is used silently no more: one note naming the option.
+    const Result shadowed = run("--scene " + scene.string() + " --preset fast --t-max 10 --timeseries " +
+                                series.string());
+    ASSERT_EQ(shadowed.code, 0);
     EXPECT_EQ(parameters_of(series)["dt"], "0.03");
+    EXPECT_NE(shadowed.err.find("note: --preset fast would set --dt;"), std::string::npos)
+        << shadowed.err;
     ASSERT_EQ(run("--scene " + scene.string() + " --preset fast --dt 0.01 --t-max 1 --timeseries " +
                   series.string())
                   .code,
