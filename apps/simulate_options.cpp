@@ -1,8 +1,9 @@
 // simulate's options and their conversion to a RunConfig (apps/simulate_options.hpp).
 #include "apps/simulate_options.hpp"
 
-#include "apps/cli.hpp"
 #include "common/errors.hpp"
+
+#include "apps/cli.hpp"
 #include "sim/run_config_fields.hpp"
 
 #include <algorithm>
@@ -26,7 +27,7 @@ po::options_description model_options(sim::RunConfig& c, std::uint64_t& seed) {
                     "fast, default or paper: a set of values for the options not given "
                     "(below; a scene or an explicit option wins)")(
         "n", po::value<long>(&c.n)->default_value(1000),
-                    "particles (paper: 10000; 1000 here for a first try)")(
+        "particles (paper: 10000; 1000 here for a first try)")(
         "mu-s", po::value<double>(&ct.mu_s)->default_value(1.0),
         "Coulomb friction coefficient, >= 0")(
         "tau", po::value<double>(&c.tau_a)->default_value(0.0),
@@ -172,7 +173,8 @@ const std::vector<Preset>& presets() {
     static const std::vector<Preset> all = {
         {"default", "the defaults above, unchanged", {}},
         {"fast",
-         "the defaults with dt = 0.06: 2.9x fewer steps per run; phi, mu and the t_c "
+         "the defaults with dt = 0.06: 3x less wall time per run (2.87-3.48x measured); phi, mu "
+         "and the t_c "
          "distribution of the laptop scene within a 24-seed group's statistical error "
          "(docs/speed-accuracy.md)",
          {{"dt", "0.06"}}},

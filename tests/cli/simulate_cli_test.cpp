@@ -289,8 +289,8 @@ TEST_F(SimulateCli, PresetsFillWhatNeitherTheSceneNorTheCommandLineGave) {
     EXPECT_NE(parameters_of(series)["dt"], "0.02");
     EXPECT_EQ(fast.err.find("note"), std::string::npos) << fast.err;
     // A shadowed preset value is used silently no more: one note naming the option.
-    const Result shadowed = run("--scene " + scene.string() + " --preset fast --t-max 10 --timeseries " +
-                                series.string());
+    const Result shadowed = run("--scene " + scene.string() +
+                                " --preset fast --t-max 10 --timeseries " + series.string());
     ASSERT_EQ(shadowed.code, 0);
     EXPECT_EQ(parameters_of(series)["dt"], "0.03");
     EXPECT_NE(shadowed.err.find("note: --preset fast would set --dt;"), std::string::npos)
