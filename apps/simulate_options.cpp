@@ -174,9 +174,8 @@ const std::vector<Preset>& presets() {
         {"default", "the defaults above, unchanged", {}},
         {"fast",
          "the defaults with dt = 0.06: 3x less wall time per run (2.87-3.48x measured); phi, mu "
-         "and the t_c "
-         "distribution of the laptop scene within a 24-seed group's statistical error "
-         "(docs/speed-accuracy.md)",
+         "and the t_c distribution of the laptop scene within a 24-seed group's statistical "
+         "error (docs/speed-accuracy.md)",
          {{"dt", "0.06"}}},
         {"paper",
          "the PRL's scene (data/scenes/paper.ini): N = 1e4, t_max = 2e5 (1e7 steps), "
