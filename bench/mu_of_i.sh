@@ -70,23 +70,5 @@ table="$out/mu_of_i_mu${mu_s}${tag}_n${n}.tsv"
 } > "$table.tmp"
 mv "$table.tmp" "$table"
 cat "$table"
-# The fits, over the runs that kept flowing (gnuplot's Levenberg-Marquardt, unweighted; the
-# asymptotic standard errors, scaled by the residuals).
-awk -F'\t' -v m="$i_max" 'NR > 1 && $3 == 0 && $4 <= m' "$table" > "$table.flowing"
-[ "$(wc -l < "$table.flowing")" -ge 4 ] || { echo "mu_of_i.sh: fewer than 4 flowing runs, no fit" >&2; exit 1; }
-gnuplot <<GP
-stats "$table.flowing" u 4 nooutput
-set fit quiet
-set fit logfile "/dev/null"
-set fit errorvariables
-m1 = 0.35; m2 = 0.8; i0 = 0.3
-mu(x) = m1 + (m2 - m1) / (1 + i0 / x)
-fit mu(x) "$table.flowing" u 4:1 via m1, m2, i0
-phi1 = 0.6; b = 0.3
-ph(x) = phi1 - b * x
-fit ph(x) "$table.flowing" u 4:6 via phi1, b
-print sprintf("# fits over %d flows with I <= %s", STATS_records, "$i_max")
-print sprintf("# fit mu(I): mu_1 %.4f +- %.4f, mu_2 %.3f +- %.3f, I_0 %.3f +- %.3f", m1, m1_err, m2, m2_err, i0, i0_err)
-print sprintf("# fit phi(I): phi_1 %.4f +- %.4f, b %.3f +- %.3f", phi1, phi1_err, b, b_err)
-GP
-rm -f "$table.flowing"
+# The fits, over the runs that kept flowing (bench/mu_of_i_fit.sh).
+bash "$root/bench/mu_of_i_fit.sh" "$table" "$i_max"

@@ -31,7 +31,7 @@ all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.t
 runs: $(RUNS)
 
 # A run depends on its scene file and on a stamp holding the parameters it is run with
-# (scene path, N, t_max, mu_s, SIM_OPTIONS): the stamp is rewritten only when they change (the scene's
+# (scene path, N, t_max, mu_s, PRESET and SIM_OPTIONS): the stamp is rewritten only when they change (the scene's
 # content is a prerequisite of its own), so editing the scale file
 # (adding stresses or seeds, say) reruns only the runs whose parameters changed.
 # STAMPS_FROZEN=1 (the Slurm back end's listing, after `make stamps`): take the stamps as they
