@@ -133,7 +133,7 @@ FitSetup set_up_problem(std::span<const double> mu, std::span<const double> tbar
         setup.error = "tbar_lo and tbar_hi must both be given for every point, or neither";
         return setup;
     }
-    const std::size_t p = options.fix_t0 ? 3 : 4;
+    const std::size_t p = std::size_t{4} - (options.fix_t0 ? 1U : 0U) - (options.fix_mu_c ? 1U : 0U);
     if (n < p) {
         setup.error = "need at least " + std::to_string(p) + " points to fit " + std::to_string(p) +
                       " parameters (got " + std::to_string(n) + ")";
@@ -183,6 +183,14 @@ FitSetup set_up_problem(std::span<const double> mu, std::span<const double> tbar
     const double y_min = *std::min_element(tbar.begin(), tbar.end());
     if (options.fix_t0 && options.t0_value >= y_min) {
         setup.error = "fixed t0 must be below every tbar";
+        return setup;
+    }
+    if (options.fix_mu_c && !(std::isfinite(options.mu_c_value) && options.mu_c_value > mu_max)) {
+        std::ostringstream os;
+        os.precision(17);
+        os << "fixed mu_c " << options.mu_c_value << " must lie above every mu (largest "
+           << mu_max << ")";
+        setup.error = os.str();
         return setup;
     }
     problem.mu_max = mu_max;
@@ -395,21 +403,28 @@ std::vector<double> lm_polish(const FitSetup& setup, const Candidate& from, int&
 // Covariance (J^T J)^-1 at the optimum, scaled by chi^2/dof when the errors' scale is
 // unknown (no intervals given), as scipy curve_fit with absolute_sigma=False; back from
 // internal coordinates by the delta method.
-void set_standard_errors(const FitSetup& setup, std::vector<double> xf, DivergenceFit& fit) {
+// held_mu_c: mu_c is not a parameter (its column of J is left out and its error is 0).
+void set_standard_errors(const FitSetup& setup, std::vector<double> xf, DivergenceFit& fit,
+                         bool held_mu_c = false) {
     const Problem& problem = setup.problem;
     const std::size_t n = problem.mu.size(), p = problem.p();
+    const std::size_t first = held_mu_c ? 1 : 0, q = p - first;
     if (fit.dof <= 0)
         return;
-    std::unique_ptr<gsl_matrix, MatrixDeleter> J(gsl_matrix_alloc(n, p));
-    std::unique_ptr<gsl_matrix, MatrixDeleter> cov(gsl_matrix_alloc(p, p));
-    gsl_vector_view xv = gsl_vector_view_array(xf.data(), p);
-    gsl_df(&xv.vector, const_cast<Problem*>(&problem), J.get());
+    std::unique_ptr<gsl_matrix, MatrixDeleter> J(gsl_matrix_alloc(n, q));
+    std::unique_ptr<gsl_matrix, MatrixDeleter> cov(gsl_matrix_alloc(q, q));
+    double row[4];
+    for (std::size_t i = 0; i < n; ++i) {
+        problem.residual(i, xf.data(), row);
+        for (std::size_t k = first; k < p; ++k)
+            gsl_matrix_set(J.get(), i, k - first, row[k]);
+    }
     if (gsl_multifit_nlinear_covar(J.get(), 0.0, cov.get()) != GSL_SUCCESS)
         return;
     const double scale = fit.weighted ? 1.0 : fit.reduced_chi2;
     double var[4] = {0, 0, 0, 0};
-    for (std::size_t k = 0; k < p; ++k) {
-        var[k] = gsl_matrix_get(cov.get(), k, k) * scale;
+    for (std::size_t k = first; k < p; ++k) {
+        var[k] = gsl_matrix_get(cov.get(), k - first, k - first) * scale;
         if (!(std::isfinite(var[k]) && var[k] >= 0.0))
             return;
     }
@@ -430,12 +445,14 @@ void set_verdict(const FitSetup& setup, const std::vector<double>& xf,
     };
     const auto& lower = setup.lower;
     const auto& upper = setup.upper;
-    const bool at_bound = near(xf[0], lower[0]) || near(xf[0], upper[0]) || near(xf[1], lower[1]) ||
-                          near(xf[1], upper[1]);
+    const bool mu_c_at_bound =
+        !options.fix_mu_c && (near(xf[0], lower[0]) || near(xf[0], upper[0]));
+    const bool at_bound = mu_c_at_bound || near(xf[1], lower[1]) || near(xf[1], upper[1]);
     std::ostringstream os;
     os << to_string(options.residuals) << " residuals, "
        << (fit.weighted ? "weights from the intervals" : "unweighted")
-       << (options.fix_t0 ? ", t0 fixed" : "") << polish_note;
+       << (options.fix_t0 ? ", t0 fixed" : "") << (options.fix_mu_c ? ", mu_c fixed" : "")
+       << polish_note;
     if (!fit.std_errors_defined)
         os << "; standard errors undefined (" << fit.dof << " degrees of freedom)";
     if (at_bound) {
@@ -446,6 +463,35 @@ void set_verdict(const FitSetup& setup, const std::vector<double>& xf,
         fit.status = FitStatus::ok;
     }
     fit.message = os.str();
+}
+
+// mu_c held at options.mu_c_value: chi^2 minimised over (alpha, ln A[, t0]) at that gap (the
+// profile's inner problem, BOBYQA from the alpha scan); errors of those parameters only.
+DivergenceFit fit_with_mu_c_held(const FitSetup& setup, const DivergenceOptions& options,
+                                 DivergenceFit fit) {
+    const Problem& problem = setup.problem;
+    const double log_gap = std::log(options.mu_c_value - problem.mu_max);
+    std::vector<double> warm{log_gap, 1.0, std::log(problem.y_min)};
+    if (problem.fit_t0)
+        warm.push_back(0.5);
+    const ProfilePoint held = profile_at(setup, options, log_gap, warm);
+    if (!(held.chi2 < std::numeric_limits<double>::max())) {
+        fit.status = FitStatus::degenerate;
+        fit.message = "no starting point with A > 0: tbar does not grow towards larger mu";
+        return fit;
+    }
+    const std::size_t n = problem.mu.size(), p = problem.p();
+    fit.mu_c = options.mu_c_value;
+    fit.alpha = held.x[1];
+    fit.A = std::exp(held.x[2]);
+    fit.t0 = problem.t0(held.x.data());
+    fit.chi2 = problem.chi2(held.x.data());
+    fit.dof = static_cast<int>(n) - static_cast<int>(p - 1);
+    fit.reduced_chi2 = fit.dof > 0 ? fit.chi2 / fit.dof : 0.0;
+    set_standard_errors(setup, held.x, fit, true);
+    fit.se_mu_c = 0.0;
+    set_verdict(setup, held.x, options, "", fit);
+    return fit;
 }
 
 } // namespace
@@ -463,6 +509,8 @@ DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double>
         return fit;
     }
     const Problem& problem = setup.problem;
+    if (options.fix_mu_c)
+        return fit_with_mu_c_held(setup, options, fit);
     Candidate start = scan_start(setup, options);
     if (options.residuals == DivergenceResiduals::linear) {
         // Linear residuals weigh the largest tbar by orders of magnitude more than the rest,
@@ -510,6 +558,10 @@ MuCProfile profile_mu_c(std::span<const double> mu, std::span<const double> tbar
                         const DivergenceOptions& options) {
     detail::init_gsl();
     MuCProfile out;
+    if (options.fix_mu_c) {
+        out.message = "mu_c is held (fix_mu_c): there is no profile of it";
+        return out;
+    }
     if (!fit.ok()) {
         out.status = fit.status;
         out.message = "no fit to profile: " + fit.message;

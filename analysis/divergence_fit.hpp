@@ -21,6 +21,11 @@ struct DivergenceOptions {
     DivergenceResiduals residuals = DivergenceResiduals::relative;
     bool fix_t0 = false; // hold t_0 at t0_value instead of fitting it
     double t0_value = 0.0;
+    // Hold mu_c at mu_c_value (above every mu) and fit alpha, t0 and A only: the exponent
+    // given a critical point measured another way (the steady-flow mu_1 of the critical
+    // state, say), when the points do not reach close enough to mu_c to place it themselves.
+    bool fix_mu_c = false;
+    double mu_c_value = 0.0;
     double confidence = 0.95; // level of the (tbar_lo, tbar_hi) intervals that set the weights
     double alpha_max = 20.0;  // upper bound of alpha (lower bound 0)
 };

@@ -10,6 +10,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <set>
@@ -100,6 +101,9 @@ void add_options(PostprocessOptions& o) {
         "ignore the CI columns")("residuals", po::value<std::string>()->default_value("relative"),
                                  "relative (ln model - ln tbar, default) or linear (model - tbar)")(
         "fix-t0", po::value<double>(), "hold t0 at this value")(
+        "fix-mu-c", po::value<std::string>(),
+        "hold mu_c and fit alpha, t0, A: one value for every group, or GROUP=VALUE,... "
+        "per group (e.g. 1=0.355,0.065=0.224); points at or above it are left out")(
         "ci-level", po::value<double>()->default_value(0.95), "level of tbar_lo/tbar_hi")(
         "keep-all", "fit every point, also those past the divergence (--min-arrested-fraction)")(
         "min-arrested-fraction", po::value<double>()->default_value(0.5),
@@ -174,6 +178,38 @@ postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::
     return table;
 }
 
+// --fix-mu-c VALUE (every group) or GROUP=VALUE,GROUP=VALUE (per group).
+double parse_fix_mu_c_number(const std::string& text, const std::string& whole) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+        v = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used == 0 || used != text.size() || !std::isfinite(v))
+        throw ConfigError("--fix-mu-c: '" + text + "' is not a number (in '" + whole +
+                          "'; expected VALUE or GROUP=VALUE,...)");
+    return v;
+}
+void parse_fixed_mu_c(const std::string& text, postprocess::PowerlawScreen& screen) {
+    if (text.find('=') == std::string::npos) {
+        screen.fixed_mu_c_all = parse_fix_mu_c_number(text, text);
+        return;
+    }
+    std::stringstream items(text);
+    std::string item;
+    while (std::getline(items, item, ',')) {
+        const auto eq = item.find('=');
+        if (eq == std::string::npos)
+            throw ConfigError("--fix-mu-c: '" + item + "' is not GROUP=VALUE (in '" + text + "')");
+        const double group = parse_fix_mu_c_number(item.substr(0, eq), text);
+        const double value = parse_fix_mu_c_number(item.substr(eq + 1), text);
+        if (!screen.fixed_mu_c.emplace(group, value).second)
+            throw ConfigError("--fix-mu-c: group " + item.substr(0, eq) + " is given twice");
+    }
+}
+
 postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::string& file,
                                         std::ostringstream& comment) {
     postprocess::PowerlawColumns columns;
@@ -198,6 +234,8 @@ postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::
     columns.arrested = vm["arrested-count-column"].as<std::string>();
     postprocess::PowerlawScreen screen;
     screen.keep_all = vm.count("keep-all") > 0;
+    if (vm.count("fix-mu-c"))
+        parse_fixed_mu_c(vm["fix-mu-c"].as<std::string>(), screen);
     screen.options.min_arrested_fraction = vm["min-arrested-fraction"].as<double>();
     if (!(screen.options.min_arrested_fraction >= 0.0 &&
           screen.options.min_arrested_fraction <= 1.0))

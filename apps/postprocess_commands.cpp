@@ -361,9 +361,33 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
           "fit_ok", "mu_c_lo", "mu_c_hi"})
         out.columns.push_back(c);
     const bool counts = table.find(columns.runs) >= 0 && table.find(columns.arrested) >= 0;
+    for (const auto& [key, value] : screen.fixed_mu_c)
+        if (!groups.count(key))
+            throw InputError(table.source + ": --fix-mu-c names " + columns.group + " = " +
+                             cli::format_number(key) + ", which is not in the table");
     for (const auto& [key, all_rows] : groups) {
         std::vector<std::size_t> rows = all_rows;
         std::string excluded = "none";
+        analysis::DivergenceOptions group_options = options;
+        if (screen.fixed_mu_c_all || !screen.fixed_mu_c.empty()) {
+            const auto held = screen.fixed_mu_c.find(key);
+            if (held == screen.fixed_mu_c.end() && !screen.fixed_mu_c_all)
+                throw ConfigError("--fix-mu-c gives no value for " + columns.group + " = " +
+                                  cli::format_number(key));
+            group_options.fix_mu_c = true;
+            group_options.mu_c_value =
+                held != screen.fixed_mu_c.end() ? held->second : *screen.fixed_mu_c_all;
+        }
+        auto leave_out = [&](double m_out, const std::string& reason) {
+            std::fprintf(stderr,
+                         "postprocess: powerlaw: %s%s%.6g: left out mu = %.6g: %s "
+                         "(--keep-all fits it)\n",
+                         grouped ? columns.group.c_str() : "", grouped ? " = " : "",
+                         grouped ? key : 0.0, m_out, reason.c_str());
+            char text[32];
+            std::snprintf(text, sizeof text, "%.6g", m_out);
+            excluded = (excluded == "none" ? std::string() : excluded + ",") + text;
+        };
         if (!screen.keep_all) {
             std::vector<double> m_all, y_all, fraction;
             for (std::size_t i : all_rows) {
@@ -381,17 +405,21 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
             rows.clear();
             for (std::size_t k : s.kept)
                 rows.push_back(all_rows[k]);
-            for (std::size_t k = 0; k < s.excluded.size(); ++k) {
-                const double m_out = m_all[s.excluded[k]];
-                std::fprintf(stderr,
-                             "postprocess: powerlaw: %s%s%.6g: left out mu = %.6g: %s "
-                             "(--keep-all fits it)\n",
-                             grouped ? columns.group.c_str() : "", grouped ? " = " : "",
-                             grouped ? key : 0.0, m_out, s.reasons[k].c_str());
-                char text[32];
-                std::snprintf(text, sizeof text, "%.6g", m_out);
-                excluded = (k == 0 ? std::string() : excluded + ",") + text;
+            for (std::size_t k = 0; k < s.excluded.size(); ++k)
+                leave_out(m_all[s.excluded[k]], s.reasons[k]);
+        }
+        // A point at or above a held mu_c lies past the divergence by definition (even with
+        // --keep-all: the model is not defined there).
+        if (group_options.fix_mu_c) {
+            std::vector<std::size_t> below;
+            for (std::size_t i : rows) {
+                if (mu[i] < group_options.mu_c_value)
+                    below.push_back(i);
+                else
+                    leave_out(mu[i], "at or above the fixed mu_c " +
+                                         cli::format_number(group_options.mu_c_value));
             }
+            rows = std::move(below);
         }
         std::vector<double> m, y, lo, hi;
         for (std::size_t i : rows) {
@@ -402,7 +430,7 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
                 hi.push_back(table.column(columns.hi)[i]);
             }
         }
-        const auto fit = analysis::fit_divergence(m, y, lo, hi, options);
+        const auto fit = analysis::fit_divergence(m, y, lo, hi, group_options);
         std::vector<Field> row;
         if (grouped)
             row.push_back(key);
@@ -423,16 +451,17 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
         // absolute weights, z^2 chi^2/dof without (the errors' scale is then unknown, as for
         // the standard errors). No upper limit: NA.
         analysis::MuCProfile profile;
-        if (fit.ok() && fit.dof > 0) {
+        if (fit.ok() && fit.dof > 0 && !group_options.fix_mu_c) {
             const double z = analysis::detail::normal_quantile(0.5 + 0.5 * options.confidence);
             const double delta = z * z * (fit.weighted ? 1.0 : fit.reduced_chi2);
             if (delta > 0)
-                profile = analysis::profile_mu_c(m, y, lo, hi, fit, delta, options);
+                profile = analysis::profile_mu_c(m, y, lo, hi, fit, delta, group_options);
         }
         const bool se = fit.std_errors_defined;
         row.insert(row.end(),
-                   {static_cast<long>(m.size()), fit.mu_c, number_or_undefined(se, fit.se_mu_c),
-                    fit.alpha, number_or_undefined(se, fit.se_alpha), fit.t0,
+                   {static_cast<long>(m.size()), fit.mu_c,
+                    number_or_undefined(se && !group_options.fix_mu_c, fit.se_mu_c), fit.alpha,
+                    number_or_undefined(se, fit.se_alpha), fit.t0,
                     number_or_undefined(se && !options.fix_t0, fit.se_t0), fit.A,
                     number_or_undefined(se, fit.se_A), fit.chi2,
                     number_or_undefined(fit.dof > 0, fit.reduced_chi2), static_cast<long>(fit.dof),

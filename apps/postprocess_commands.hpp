@@ -9,6 +9,7 @@
 #include "apps/output_table.hpp"
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <variant>
@@ -61,6 +62,10 @@ struct PowerlawColumns {
 struct PowerlawScreen {
     bool keep_all = false; // fit every point, past the divergence or not
     analysis::DivergenceScreenOptions options;
+    // --fix-mu-c: mu_c held per group (key: the group column's value) or for every group
+    // (fixed_mu_c_all); the points at or above it are left out of that group's fit.
+    std::map<double, double> fixed_mu_c;
+    std::optional<double> fixed_mu_c_all;
 };
 // Points past the divergence are left out of each group's fit, with one line per point on
 // stderr, and listed in the column 'excluded'.

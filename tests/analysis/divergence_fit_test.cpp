@@ -222,6 +222,83 @@ TEST(DivergenceFit, FixedT0AndNoDegreesOfFreedom) {
     EXPECT_EQ(fit_divergence(three, y3).status, FitStatus::invalid_input);
 }
 
+// mu_c held (DivergenceOptions::fix_mu_c, postprocess powerlaw --fix-mu-c): the exponent given
+// a critical point measured another way.
+TEST(DivergenceFit, HeldMuCAtTheTruthRecoversTheRestExactly) {
+    const std::vector<double> mu{0.20, 0.24, 0.27, 0.29, 0.30, 0.305};
+    for (double alpha : {0.3, 1.0, 3.0}) {
+        const auto p = exact_points(mu, 0.31, alpha, 100.0, 3.0);
+        DivergenceOptions options;
+        options.fix_mu_c = true;
+        options.mu_c_value = 0.31;
+        const auto fit = fit_divergence(p.mu, p.tbar, {}, {}, options);
+        ASSERT_TRUE(fit.ok()) << alpha << " " << fit.message;
+        EXPECT_EQ(fit.mu_c, 0.31);
+        EXPECT_EQ(fit.se_mu_c, 0.0);
+        EXPECT_EQ(fit.dof, 3); // six points, three parameters
+        // Noise-free data: exact up to BOBYQA's tolerances (xtol 1e-10 relative).
+        EXPECT_LT(rel(fit.alpha, alpha), 1e-6) << alpha;
+        EXPECT_LT(rel(fit.A, 3.0), 1e-5) << alpha;
+        EXPECT_LT(std::abs(fit.t0 - 100.0), 1e-4 * 100.0) << alpha;
+        EXPECT_NE(fit.message.find("mu_c fixed"), std::string::npos);
+    }
+}
+
+TEST(DivergenceFit, HeldMuCAtTheFreeOptimumIsTheFreeFitWithASmallerAlphaError) {
+    // Noisy points (5% log-normal, fixed seed) with their intervals: held at the free fit's
+    // mu_c, the held fit is the free fit (same alpha, t0, A, chi^2), and its alpha error is
+    // the conditional one, never larger than the free fit's marginal error (a Schur
+    // complement of the same J^T J).
+    const std::vector<double> mu{0.20, 0.23, 0.26, 0.28, 0.29, 0.30, 0.305, 0.308};
+    auto p = exact_points(mu, 0.31, 1.0, 200.0, 20.0);
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> noise(0.0, 0.05);
+    std::vector<double> lo, hi;
+    for (double& y : p.tbar) {
+        y *= std::exp(noise(rng));
+        lo.push_back(y * std::exp(-1.96 * 0.05));
+        hi.push_back(y * std::exp(1.96 * 0.05));
+    }
+    const auto free_fit = fit_divergence(p.mu, p.tbar, lo, hi);
+    ASSERT_TRUE(free_fit.ok()) << free_fit.message;
+    DivergenceOptions options;
+    options.fix_mu_c = true;
+    options.mu_c_value = free_fit.mu_c;
+    const auto held = fit_divergence(p.mu, p.tbar, lo, hi, options);
+    ASSERT_TRUE(held.ok()) << held.message;
+    EXPECT_LT(rel(held.alpha, free_fit.alpha), 1e-5);
+    EXPECT_LT(rel(held.A, free_fit.A), 1e-4);
+    EXPECT_LT(rel(held.chi2, free_fit.chi2), 1e-6);
+    EXPECT_EQ(held.dof, free_fit.dof + 1);
+    ASSERT_TRUE(held.std_errors_defined && free_fit.std_errors_defined);
+    EXPECT_GT(held.se_alpha, 0.0);
+    EXPECT_LE(held.se_alpha, free_fit.se_alpha * (1 + 1e-9));
+}
+
+TEST(DivergenceFit, HeldMuCMustLieAboveEveryPoint) {
+    const std::vector<double> mu{0.1, 0.2, 0.25, 0.28};
+    const auto p = exact_points(mu, 0.3, 1.0, 0.0, 5.0);
+    DivergenceOptions options;
+    options.fix_mu_c = true;
+    for (double bad : {0.28, 0.2, std::nan("")}) {
+        options.mu_c_value = bad;
+        const auto fit = fit_divergence(p.mu, p.tbar, {}, {}, options);
+        EXPECT_EQ(fit.status, FitStatus::invalid_input) << bad;
+        EXPECT_NE(fit.message.find("fixed mu_c"), std::string::npos) << fit.message;
+    }
+    // Three points are enough for three parameters (no error then), two are not.
+    options.mu_c_value = 0.3;
+    const std::vector<double> three{0.1, 0.2, 0.25};
+    const auto p3 = exact_points(three, 0.3, 1.0, 0.0, 5.0);
+    EXPECT_EQ(fit_divergence(p3.mu, p3.tbar, {}, {}, options).dof, 0);
+    const std::vector<double> two{0.1, 0.2};
+    const auto p2 = exact_points(two, 0.3, 1.0, 0.0, 5.0);
+    EXPECT_EQ(fit_divergence(p2.mu, p2.tbar, {}, {}, options).status, FitStatus::invalid_input);
+    // There is no profile of a held mu_c.
+    const auto fit = fit_divergence(p.mu, p.tbar, {}, {}, options);
+    EXPECT_FALSE(profile_mu_c(p.mu, p.tbar, {}, {}, fit, 3.84, options).ok());
+}
+
 TEST(DivergenceFit, PointsExtremelyCloseToMuC) {
     const std::vector<double> mu{0.3, 0.34, 0.349, 0.3499, 0.34999};
     const auto p = exact_points(mu, 0.35, 1.0, 10.0, 1.0);

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -186,6 +187,57 @@ TEST_F(PostprocessCli, PowerlawLeavesOutPointsPastTheDivergence) {
     const CommandResult bad = run("powerlaw --min-arrested-fraction 2 " + in.string());
     EXPECT_EQ(bad.code, 2);
     EXPECT_NE(bad.err.find("--min-arrested-fraction"), std::string::npos) << bad.err;
+}
+
+// --fix-mu-c: mu_c held per group (GROUP=VALUE,...) or for all; the points at or above it
+// are left out and named; the fit gives alpha and no mu_c error or profile; a group without
+// a value, a group not in the table and text that is not a number are usage errors.
+TEST_F(PostprocessCli, PowerlawHoldsMuCPerGroup) {
+    std::ostringstream t;
+    t.precision(17);
+    t << "mu_s\tmu\ttbar\n";
+    for (const auto& [mu_s, mu_c, alpha] : {std::tuple{0.001, 0.13, 0.5}, std::tuple{1.0, 0.36, 2.0}})
+        for (int k = 0; k < 7; ++k) {
+            const double mu = mu_c * (0.4 + 0.09 * k); // 0.4 to 0.94 of mu_c
+            t << mu_s << "\t" << mu << "\t" << 100.0 + 20.0 * std::pow(mu_c - mu, -alpha) << "\n";
+        }
+    t << "1\t0.37\t1e7\n"; // above the held 0.36 (and tbar still rising: the screen keeps it)
+    const fs::path in = file("held.tsv", t.str());
+    const CommandResult p = run("powerlaw --unweighted --fix-mu-c 0.001=0.13,1=0.36 " + in.string());
+    ASSERT_EQ(p.code, 0) << p.err;
+    EXPECT_NE(p.err.find("left out mu = 0.37: at or above the fixed mu_c 0.36"), std::string::npos)
+        << p.err;
+    std::istringstream lines(p.out);
+    std::string line;
+    int rows = 0;
+    while (std::getline(lines, line)) {
+        if (line.empty() || line[0] == '#' || line.rfind("mu_s", 0) == 0)
+            continue;
+        const auto v = tab_fields(line);
+        ASSERT_GE(v.size(), 21u) << line;
+        const double alpha_true = v[0] == "1" ? 2.0 : 0.5;
+        EXPECT_EQ(v[2], v[0] == "1" ? "0.36" : "0.13") << line; // mu_c as held
+        EXPECT_EQ(v[3], "NA") << line;                             // no error of a held value
+        // Exact points: alpha to the optimiser's tolerance (1e-6 relative).
+        EXPECT_NEAR(std::stod(v[4]), alpha_true, 1e-6 * alpha_true) << line;
+        EXPECT_EQ(v[15], "ok") << line;
+        EXPECT_EQ(v[19], "NA") << line; // no profile of a held mu_c
+        ++rows;
+    }
+    EXPECT_EQ(rows, 2) << p.out;
+    const CommandResult one = run("powerlaw --unweighted --fix-mu-c 0.5 " + in.string());
+    EXPECT_EQ(one.code, 0) << one.err; // one value for both groups
+    const CommandResult missing = run("powerlaw --unweighted --fix-mu-c 1=0.36 " + in.string());
+    EXPECT_EQ(missing.code, 2);
+    EXPECT_NE(missing.err.find("no value for mu_s = 0.001"), std::string::npos) << missing.err;
+    const CommandResult absent =
+        run("powerlaw --unweighted --fix-mu-c 0.001=0.13,1=0.36,0.5=0.3 " + in.string());
+    EXPECT_EQ(absent.code, 2);
+    EXPECT_NE(absent.err.find("mu_s = 0.5, which is not in the table"), std::string::npos)
+        << absent.err;
+    const CommandResult text = run("powerlaw --fix-mu-c 1=high " + in.string());
+    EXPECT_EQ(text.code, 2);
+    EXPECT_NE(text.err.find("--fix-mu-c: 'high' is not a number"), std::string::npos) << text.err;
 }
 
 TEST_F(PostprocessCli, EnsemblePipesIntoPowerlaw) {

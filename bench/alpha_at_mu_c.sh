@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# The divergence exponent alpha with mu_c held at a critical point measured another way
+# (issue 10): postprocess powerlaw --fix-mu-c at the low end, the middle and the high end of
+# that value's interval, for both means of an ensemble table (the PRL's mean t_c of the
+# arrested runs, and the censored log-normal mean, as in repro/Makefile). The uncertainty of
+# the held mu_c is carried by the refits at its ends: `interval` is the union of the three
+# fits' alpha +- z S se_alpha (z for 95%; S = sqrt(max(1, chi^2/dof)), the PDG scale factor,
+# as for the campaign's interval of mu_c: a poor fit widens it), so it holds both the fit's
+# error and mu_c's.
+#   bash bench/alpha_at_mu_c.sh ENSEMBLE.tsv MU_S=LO:MID:HI [MU_S=LO:MID:HI ...] [BIN]
+# e.g. bash bench/alpha_at_mu_c.sh docs/results/laptop_cauchy/ensemble.tsv 1=0.351:0.355:0.359
+# Output: TSV, one row per (mu_s, mean, held mu_c), then the interval row per (mu_s, mean).
+set -euo pipefail
+usage() { echo "usage: alpha_at_mu_c.sh ENSEMBLE.tsv MU_S=LO:MID:HI [...] [BIN]" >&2; exit 2; }
+ensemble=${1:-}
+[ -n "$ensemble" ] && [ -r "$ensemble" ] || { echo "alpha_at_mu_c.sh: ENSEMBLE '${ensemble}' cannot be read" >&2; usage; }
+shift
+specs=()
+bin=
+for a in "$@"; do
+    if [[ "$a" == *=*:*:* ]]; then specs+=("$a"); else bin=$a; fi
+done
+[ "${#specs[@]}" -ge 1 ] || { echo "alpha_at_mu_c.sh: no MU_S=LO:MID:HI given" >&2; usage; }
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin=${bin:-$root/build/bin}
+pp="$bin/postprocess"
+[ -x "$pp" ] || { echo "alpha_at_mu_c.sh: $pp is not an executable (build first, or pass BIN)" >&2; exit 2; }
+
+printf 'mu_s\tmean\tmu_c\tn\talpha\tse_alpha\tt0\treduced_chi2\tstatus\texcluded\n'
+for spec in "${specs[@]}"; do
+    mu_s=${spec%%=*}
+    IFS=: read -r lo mid hi <<< "${spec#*=}"
+    for mean in arrested lognormal; do
+        if [ "$mean" = arrested ]; then cols=(); else
+            cols=(--tbar-column ln_mean --lo-column ln_mean_lo --hi-column ln_mean_hi --min-arrested-fraction 0); fi
+        rows=$(for mc in "$lo" "$mid" "$hi"; do
+            # The other frictions of the table get the same value (unused rows below).
+            "$pp" powerlaw "${cols[@]}" --fix-mu-c "$mc" "$ensemble" 2>/dev/null |
+                awk -F'\t' -v s="$mu_s" -v m="$mean" -v mc="$mc" '
+                    /^#/ { next }
+                    $1 == "mu_s" { for (i = 1; i <= NF; i++) c[$i] = i; next }
+                    $c["mu_s"] == s { printf "%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n", s, m, mc, $c["n"],
+                        $c["alpha"], $c["se_alpha"], $c["t0"], $c["reduced_chi2"], $c["status"], $c["excluded"] }'
+        done)
+        [ -n "$rows" ] || { echo "alpha_at_mu_c.sh: no fit for mu_s = $mu_s in $ensemble" >&2; exit 1; }
+        printf '%s\n' "$rows"
+        printf '%s\n' "$rows" | awk -F'\t' -v s="$mu_s" -v m="$mean" '
+            { ok = ok && $9 == "ok" && $6 != "NA"; S = ($8 != "NA" && $8 > 1) ? sqrt($8) : 1
+              lo_i = $5 - 1.959964 * S * $6; hi_i = $5 + 1.959964 * S * $6
+              if (NR == 1 || lo_i < lo) lo = lo_i; if (NR == 1 || hi_i > hi) hi = hi_i; if (NR == 2) a = $5 }
+            BEGIN { ok = 1 }
+            END { if (ok) printf "%s\t%s\tinterval\t\t%.3f\t[%.3f, %.3f]\t\t\tok\t\n", s, m, a, (lo < 0 ? 0 : lo), hi
+                  else printf "%s\t%s\tinterval\t\tNA\tNA\t\t\tnot every fit ok\t\n", s, m }'
+    done
+done
