@@ -2,30 +2,15 @@
 
 #include "common/errors.hpp"
 
+#include "sim/observables.hpp"
 #include "sim/parallel.hpp"
+
+#include <omp.h>
 
 #include <cstdint>
 #include <string>
 
 namespace flowarrest::sim {
-
-void kick_particles(Particles& p, const Mat3& L, double dt, bool rotate) {
-    const auto n = static_cast<std::int64_t>(p.size());
-    const double half_dt = 0.5 * dt;
-    const bool affine = !L.isZero(0.0);
-    const Mat3 E = exp_upper_triangular(-L, 0.25 * dt);
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-    for (std::int64_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        if (affine) {
-            p.u[i] = E * (E * p.u[i] + (half_dt * p.inv_mass[i]) * p.force[i]);
-        } else {
-            p.u[i] += (half_dt * p.inv_mass[i]) * p.force[i];
-        }
-        if (rotate)
-            p.omega[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
-    }
-}
 
 void drift(Particles& p, Cell& cell, double dt, long step) {
     const Mat3& L = cell.velocity_gradient();
@@ -48,6 +33,340 @@ void drift(Particles& p, Cell& cell, double dt, long step) {
         p.s[i] += step_map * p.u[i];
         p.x[i] = h * p.s[i];
     }
+}
+
+DriftPlan plan_drift(const Cell& cell, double dt, long step) {
+    const Mat3& L = cell.velocity_gradient();
+    DriftPlan plan;
+    plan.h_new = cell.h();
+    plan.h_mid_inv = cell.h_inv();
+    if (!L.isZero(0.0)) {
+        const Mat3 h_mid = exp_upper_triangular(L, 0.5 * dt) * cell.h();
+        plan.h_mid_inv = h_mid.inverse();
+        plan.h_new = exp_upper_triangular(L, dt) * cell.h();
+        if (!Cell::validate(plan.h_new).empty())
+            throw NumericalError("step " + std::to_string(step) +
+                                 ": cell matrix h became non-finite or inverted (blown-up run)");
+        plan.moves_cell = true;
+    }
+    return plan;
+}
+
+namespace {
+
+// The fused passes in components over the Vec3 arrays (three doubles each, contiguous), with
+// the branches hoisted into template parameters: written this way GCC vectorises the loop
+// across particles (interleaved loads of the x, y, z components), which Eigen's one-vector
+// 3x3 products do not (each particle's chain of four products is then latency-bound:
+// docs/performance.md, "Fused passes").
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "the loops read Vec3 arrays as doubles");
+
+struct Matrix9 {
+    double a00, a01, a02, a10, a11, a12, a20, a21, a22;
+    explicit Matrix9(const Mat3& m)
+        : a00(m(0, 0)), a01(m(0, 1)), a02(m(0, 2)), a10(m(1, 0)), a11(m(1, 1)), a12(m(1, 2)),
+          a20(m(2, 0)), a21(m(2, 1)), a22(m(2, 2)) {}
+};
+
+struct KickDriftArrays {
+    double* __restrict u;
+    double* __restrict omega;
+    double* __restrict s;
+    double* __restrict x;
+    const double* __restrict force;
+    const double* __restrict torque;
+    const double* __restrict inv_mass;
+    const double* __restrict inv_inertia;
+    const double* __restrict s0;
+};
+
+// The loop itself: the arrays as __restrict parameters and the matrices by value (a
+// reference could alias the stores, which kept GCC from vectorising: "no vectype").
+template <bool Affine, bool Rotate, bool Check>
+bool kick_and_drift_kernel(double* __restrict u, double* __restrict omega,
+                           double* __restrict s, double* __restrict x,
+                           const double* __restrict force, const double* __restrict torque,
+                           const double* __restrict inv_mass,
+                           const double* __restrict inv_inertia, const double* __restrict s0,
+                           std::int64_t begin, std::int64_t end, const Matrix9 E,
+                           const Matrix9 step_map, const Matrix9 h, const double half_dt,
+                           const double limit_sq) {
+    int exceeded = 0;
+    for (std::int64_t i = begin; i < end; ++i) {
+        const std::int64_t k = 3 * i;
+        const double c = half_dt * inv_mass[i];
+        double ux = u[k], uy = u[k + 1], uz = u[k + 2];
+        if constexpr (Affine) {
+            const double vx = E.a00 * ux + E.a01 * uy + E.a02 * uz + c * force[k];
+            const double vy = E.a10 * ux + E.a11 * uy + E.a12 * uz + c * force[k + 1];
+            const double vz = E.a20 * ux + E.a21 * uy + E.a22 * uz + c * force[k + 2];
+            ux = E.a00 * vx + E.a01 * vy + E.a02 * vz;
+            uy = E.a10 * vx + E.a11 * vy + E.a12 * vz;
+            uz = E.a20 * vx + E.a21 * vy + E.a22 * vz;
+        } else {
+            ux += c * force[k];
+            uy += c * force[k + 1];
+            uz += c * force[k + 2];
+        }
+        u[k] = ux;
+        u[k + 1] = uy;
+        u[k + 2] = uz;
+        if constexpr (Rotate) {
+            const double ci = half_dt * inv_inertia[i];
+            omega[k] += ci * torque[k];
+            omega[k + 1] += ci * torque[k + 1];
+            omega[k + 2] += ci * torque[k + 2];
+        }
+        const double sx = s[k] + (step_map.a00 * ux + step_map.a01 * uy + step_map.a02 * uz);
+        const double sy = s[k + 1] + (step_map.a10 * ux + step_map.a11 * uy + step_map.a12 * uz);
+        const double sz = s[k + 2] + (step_map.a20 * ux + step_map.a21 * uy + step_map.a22 * uz);
+        s[k] = sx;
+        s[k + 1] = sy;
+        s[k + 2] = sz;
+        x[k] = h.a00 * sx + h.a01 * sy + h.a02 * sz;
+        x[k + 1] = h.a10 * sx + h.a11 * sy + h.a12 * sz;
+        x[k + 2] = h.a20 * sx + h.a21 * sy + h.a22 * sz;
+        if constexpr (Check) {
+            const double dx = sx - s0[k], dy = sy - s0[k + 1], dz = sz - s0[k + 2];
+            const double rx = h.a00 * dx + h.a01 * dy + h.a02 * dz;
+            const double ry = h.a10 * dx + h.a11 * dy + h.a12 * dz;
+            const double rz = h.a20 * dx + h.a21 * dy + h.a22 * dz;
+            exceeded |= (rx * rx + ry * ry + rz * rz > limit_sq) ? 1 : 0;
+        }
+    }
+    return exceeded != 0;
+}
+
+// Particles [begin, end); a plain loop (no OpenMP pragma on it, which kept GCC from taking
+// the vectorised path inside the outlined function: measured scalar).
+template <bool Affine, bool Rotate, bool Check>
+bool kick_and_drift_range(const KickDriftArrays& a, std::int64_t begin, std::int64_t end,
+                          Matrix9 E, Matrix9 step_map, Matrix9 h, double half_dt,
+                          double limit_sq) {
+    return kick_and_drift_kernel<Affine, Rotate, Check>(
+        a.u, a.omega, a.s, a.x, a.force, a.torque, a.inv_mass, a.inv_inertia, a.s0, begin, end,
+        E, step_map, h, half_dt, limit_sq);
+}
+
+// One static block of particles per thread (each particle's update is independent, so the
+// result does not depend on the thread count).
+template <bool Affine, bool Rotate, bool Check>
+bool kick_and_drift_loop(const KickDriftArrays& a, std::int64_t n, const Matrix9& E,
+                         const Matrix9& step_map, const Matrix9& h, double half_dt,
+                         double limit_sq) {
+    if (n < kMinParallelItems || omp_get_max_threads() == 1)
+        return kick_and_drift_range<Affine, Rotate, Check>(a, 0, n, E, step_map, h, half_dt,
+                                                           limit_sq);
+    int exceeded = 0;
+#pragma omp parallel reduction(| : exceeded)
+    {
+        const auto t = static_cast<std::int64_t>(omp_get_thread_num());
+        const auto threads = static_cast<std::int64_t>(omp_get_num_threads());
+        const std::int64_t begin = n * t / threads, end = n * (t + 1) / threads;
+        exceeded |= kick_and_drift_range<Affine, Rotate, Check>(a, begin, end, E, step_map, h,
+                                                                half_dt, limit_sq)
+                        ? 1
+                        : 0;
+    }
+    return exceeded != 0;
+}
+
+template <bool Affine, bool Rotate>
+bool kick_and_drift_checked(bool check, const KickDriftArrays& a, std::int64_t n,
+                            const Matrix9& E, const Matrix9& step_map, const Matrix9& h,
+                            double half_dt, double limit_sq) {
+    return check ? kick_and_drift_loop<Affine, Rotate, true>(a, n, E, step_map, h, half_dt,
+                                                             limit_sq)
+                 : kick_and_drift_loop<Affine, Rotate, false>(a, n, E, step_map, h, half_dt,
+                                                              limit_sq);
+}
+
+template <bool Affine, bool Rotate>
+Mat3 kick_and_sum_loop(double* __restrict u, double* __restrict omega,
+                       const double* __restrict force, const double* __restrict torque,
+                       const double* __restrict mass, const double* __restrict inv_mass,
+                       const double* __restrict inv_inertia, std::int64_t n, const Matrix9& E,
+                       double half_dt) {
+    double k00 = 0, k01 = 0, k02 = 0, k10 = 0, k11 = 0, k12 = 0, k20 = 0, k21 = 0, k22 = 0;
+    for (std::int64_t i = 0; i < n; ++i) {
+        const std::int64_t k = 3 * i;
+        const double c = half_dt * inv_mass[i];
+        double ux = u[k], uy = u[k + 1], uz = u[k + 2];
+        if constexpr (Affine) {
+            const double vx = E.a00 * ux + E.a01 * uy + E.a02 * uz + c * force[k];
+            const double vy = E.a10 * ux + E.a11 * uy + E.a12 * uz + c * force[k + 1];
+            const double vz = E.a20 * ux + E.a21 * uy + E.a22 * uz + c * force[k + 2];
+            ux = E.a00 * vx + E.a01 * vy + E.a02 * vz;
+            uy = E.a10 * vx + E.a11 * vy + E.a12 * vz;
+            uz = E.a20 * vx + E.a21 * vy + E.a22 * vz;
+        } else {
+            ux += c * force[k];
+            uy += c * force[k + 1];
+            uz += c * force[k + 2];
+        }
+        u[k] = ux;
+        u[k + 1] = uy;
+        u[k + 2] = uz;
+        if constexpr (Rotate) {
+            const double ci = half_dt * inv_inertia[i];
+            omega[k] += ci * torque[k];
+            omega[k + 1] += ci * torque[k + 1];
+            omega[k + 2] += ci * torque[k + 2];
+        }
+        // In particle order (no reassociation: -ffp-contract=off, no -ffast-math), so the
+        // same sum as kinetic_stress_sum's up to its own evaluation order.
+        const double m = mass[i];
+        const double mx = m * ux, my = m * uy, mz = m * uz;
+        k00 += mx * ux;
+        k01 += mx * uy;
+        k02 += mx * uz;
+        k10 += my * ux;
+        k11 += my * uy;
+        k12 += my * uz;
+        k20 += mz * ux;
+        k21 += mz * uy;
+        k22 += mz * uz;
+    }
+    Mat3 sum;
+    sum << k00, k01, k02, k10, k11, k12, k20, k21, k22;
+    return sum;
+}
+
+// The half kick alone (kick_particles), in the same form.
+template <bool Affine, bool Rotate>
+void kick_kernel(double* __restrict u, double* __restrict omega, const double* __restrict force,
+                 const double* __restrict torque, const double* __restrict inv_mass,
+                 const double* __restrict inv_inertia, std::int64_t begin, std::int64_t end,
+                 const Matrix9 E, const double half_dt) {
+    for (std::int64_t i = begin; i < end; ++i) {
+        const std::int64_t k = 3 * i;
+        const double c = half_dt * inv_mass[i];
+        double ux = u[k], uy = u[k + 1], uz = u[k + 2];
+        if constexpr (Affine) {
+            const double vx = E.a00 * ux + E.a01 * uy + E.a02 * uz + c * force[k];
+            const double vy = E.a10 * ux + E.a11 * uy + E.a12 * uz + c * force[k + 1];
+            const double vz = E.a20 * ux + E.a21 * uy + E.a22 * uz + c * force[k + 2];
+            ux = E.a00 * vx + E.a01 * vy + E.a02 * vz;
+            uy = E.a10 * vx + E.a11 * vy + E.a12 * vz;
+            uz = E.a20 * vx + E.a21 * vy + E.a22 * vz;
+        } else {
+            ux += c * force[k];
+            uy += c * force[k + 1];
+            uz += c * force[k + 2];
+        }
+        u[k] = ux;
+        u[k + 1] = uy;
+        u[k + 2] = uz;
+        if constexpr (Rotate) {
+            const double ci = half_dt * inv_inertia[i];
+            omega[k] += ci * torque[k];
+            omega[k + 1] += ci * torque[k + 1];
+            omega[k + 2] += ci * torque[k + 2];
+        }
+    }
+}
+
+template <bool Affine, bool Rotate>
+void kick_blocks(Particles& p, std::int64_t n, const Matrix9& E, double half_dt) {
+    double* u = p.u.data()->data();
+    double* omega = p.omega.data()->data();
+    const double* force = p.force.data()->data();
+    const double* torque = p.torque.data()->data();
+    if (n < kMinParallelItems || omp_get_max_threads() == 1) {
+        kick_kernel<Affine, Rotate>(u, omega, force, torque, p.inv_mass.data(),
+                                    p.inv_inertia.data(), 0, n, E, half_dt);
+        return;
+    }
+#pragma omp parallel
+    {
+        const auto t = static_cast<std::int64_t>(omp_get_thread_num());
+        const auto threads = static_cast<std::int64_t>(omp_get_num_threads());
+        kick_kernel<Affine, Rotate>(u, omega, force, torque, p.inv_mass.data(),
+                                    p.inv_inertia.data(), n * t / threads,
+                                    n * (t + 1) / threads, E, half_dt);
+    }
+}
+
+} // namespace
+
+void kick_particles(Particles& p, const Mat3& L, double dt, bool rotate) {
+    const auto n = static_cast<std::int64_t>(p.size());
+    const double half_dt = 0.5 * dt;
+    const Matrix9 E(exp_upper_triangular(-L, 0.25 * dt));
+    if (!L.isZero(0.0)) {
+        if (rotate)
+            kick_blocks<true, true>(p, n, E, half_dt);
+        else
+            kick_blocks<true, false>(p, n, E, half_dt);
+    } else if (rotate) {
+        kick_blocks<false, true>(p, n, E, half_dt);
+    } else {
+        kick_blocks<false, false>(p, n, E, half_dt);
+    }
+}
+
+bool kick_and_drift(Particles& p, Cell& cell, const DriftPlan& plan, double dt, bool rotate,
+                    const NeighborList::DisplacementTest& test) {
+    // The kick's matrices come from L, which the drift does not change.
+    const Mat3& L = cell.velocity_gradient();
+    const double half_dt = 0.5 * dt;
+    const bool affine = !L.isZero(0.0);
+    const Matrix9 E(exp_upper_triangular(-L, 0.25 * dt));
+    if (plan.moves_cell)
+        cell.set_h(plan.h_new);
+    const Matrix9 h(cell.h());
+    const Matrix9 step_map(dt * plan.h_mid_inv);
+    const bool check = !test.rebuild_now;
+    const KickDriftArrays a{p.u.data()->data(),      p.omega.data()->data(),
+                            p.s.data()->data(),      p.x.data()->data(),
+                            p.force.data()->data(),  p.torque.data()->data(),
+                            p.inv_mass.data(),       p.inv_inertia.data(),
+                            check ? test.s_at_build->data()->data() : nullptr};
+    const auto n = static_cast<std::int64_t>(p.size());
+    if (affine)
+        return rotate ? kick_and_drift_checked<true, true>(check, a, n, E, step_map, h, half_dt,
+                                                           test.limit_sq)
+                      : kick_and_drift_checked<true, false>(check, a, n, E, step_map, h, half_dt,
+                                                            test.limit_sq);
+    return rotate ? kick_and_drift_checked<false, true>(check, a, n, E, step_map, h, half_dt,
+                                                        test.limit_sq)
+                  : kick_and_drift_checked<false, false>(check, a, n, E, step_map, h, half_dt,
+                                                         test.limit_sq);
+}
+
+Mat3 kick_particles_and_kinetic_sum(Particles& p, const Mat3& L, double dt, bool rotate,
+                                    bool want_sum) {
+    const auto n = static_cast<std::int64_t>(p.size());
+    if (!want_sum) {
+        kick_particles(p, L, dt, rotate);
+        return Mat3::Zero();
+    }
+    if (n >= kMinParallelItems && omp_get_max_threads() > 1) {
+        // Several threads kick; the sum stays in particle order (deterministic for any
+        // thread count), so it is a second pass.
+        kick_particles(p, L, dt, rotate);
+        return kinetic_stress_sum(p);
+    }
+    const double half_dt = 0.5 * dt;
+    const Matrix9 E(exp_upper_triangular(-L, 0.25 * dt));
+    double* u = p.u.data()->data();
+    double* omega = p.omega.data()->data();
+    const double* force = p.force.data()->data();
+    const double* torque = p.torque.data()->data();
+    const bool affine = !L.isZero(0.0);
+    if (affine)
+        return rotate ? kick_and_sum_loop<true, true>(u, omega, force, torque, p.mass.data(),
+                                                      p.inv_mass.data(), p.inv_inertia.data(),
+                                                      n, E, half_dt)
+                      : kick_and_sum_loop<true, false>(u, omega, force, torque, p.mass.data(),
+                                                       p.inv_mass.data(), p.inv_inertia.data(),
+                                                       n, E, half_dt);
+    return rotate ? kick_and_sum_loop<false, true>(u, omega, force, torque, p.mass.data(),
+                                                   p.inv_mass.data(), p.inv_inertia.data(), n,
+                                                   E, half_dt)
+                  : kick_and_sum_loop<false, false>(u, omega, force, torque, p.mass.data(),
+                                                    p.inv_mass.data(), p.inv_inertia.data(), n,
+                                                    E, half_dt);
 }
 
 void update_real_positions(Particles& p, const Cell& cell) {

@@ -6,6 +6,7 @@
 //   dr/dt = u + L r,   m du/dt = F - m L u,   I domega/dt = T,   dh/dt = L h.
 // Under steady simple shear (L^2 = 0) this is Newton's law in the lab frame.
 #include "sim/cell.hpp"
+#include "sim/neighbor_list.hpp"
 #include "sim/particles.hpp"
 
 namespace flowarrest::sim {
@@ -17,6 +18,26 @@ void kick_particles(Particles& p, const Mat3& L, double dt, bool rotate);
 // h <- exp(L dt) h; s += dt h_mid^-1 u with h_mid = exp(L dt/2) h; x <- h s.
 // Throws NumericalError naming the step when h becomes non-finite or inverted.
 void drift(Particles& p, Cell& cell, double dt, long step);
+
+// kick_particles then drift, in one pass over the particles (the same arithmetic per
+// particle, so the same bits), with the neighbour list's displacement test of the moved
+// particles folded in. plan: plan_drift of this cell (h after the drift, h_mid^-1); test:
+// NeighborList::displacement_test for plan.h_new. Returns whether some particle moved past
+// the list's limit (always false when test.rebuild_now, which the caller handles).
+struct DriftPlan {
+    bool moves_cell = false; // L != 0: h changes to h_new
+    Mat3 h_new, h_mid_inv;
+};
+DriftPlan plan_drift(const Cell& cell, double dt, long step);
+bool kick_and_drift(Particles& p, Cell& cell, const DriftPlan& plan, double dt, bool rotate,
+                    const NeighborList::DisplacementTest& test);
+
+// The second half kick with the kinetic stress sum m u u^T of the kicked velocities
+// accumulated in the same pass when the loop runs on one thread (the sum in particle order
+// either way, so the same bits as kick_particles then kinetic_stress_sum). want_sum false:
+// kick only, returns zero.
+Mat3 kick_particles_and_kinetic_sum(Particles& p, const Mat3& L, double dt, bool rotate,
+                                    bool want_sum);
 
 // x <- h s for every particle.
 void update_real_positions(Particles& p, const Cell& cell);

@@ -193,15 +193,27 @@ void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& 
     h_inv_at_build_ = cell.h_inv();
 }
 
-bool NeighborList::needs_rebuild(const std::vector<Vec3>& s, const Cell& cell) const {
-    if (s.size() != s_at_build_.size())
-        return true;
-    const Mat3& h = cell.h();
+NeighborList::DisplacementTest NeighborList::displacement_test(std::size_t n,
+                                                             const Mat3& h) const {
+    DisplacementTest test;
+    if (n != s_at_build_.size())
+        return test;
     const double strain = ((h - h_at_build_) * h_inv_at_build_).norm(); // Frobenius >= 2-norm
     const double budget = skin_ - strain * r_list_;
     if (budget <= 0.0)
+        return test;
+    test.rebuild_now = false;
+    test.limit_sq = 0.25 * budget * budget; // 2 |d| > budget  <=>  |d|^2 > budget^2/4
+    test.s_at_build = &s_at_build_;
+    return test;
+}
+
+bool NeighborList::needs_rebuild(const std::vector<Vec3>& s, const Cell& cell) const {
+    const DisplacementTest test = displacement_test(s.size(), cell.h());
+    if (test.rebuild_now)
         return true;
-    const double limit_sq = 0.25 * budget * budget; // 2 |d| > budget  <=>  |d|^2 > budget^2/4
+    const Mat3& h = cell.h();
+    const double limit_sq = test.limit_sq;
     const auto n = static_cast<std::int64_t>(s.size());
     int exceeded = 0;
 #pragma omp parallel for reduction(| : exceeded) schedule(static) if (n >= kMinParallelItems)

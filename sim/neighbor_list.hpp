@@ -65,6 +65,16 @@ class NeighborList {
     // True when some pair may have come within contact range without being listed:
     // 2 max_i |h (s_i - s_i^0)| + ||(h - h^0)(h^0)^-1||_F r_list > skin.
     bool needs_rebuild(const std::vector<Vec3>& s, const Cell& cell) const;
+    // needs_rebuild split for a caller that moves the particles itself (kick_and_drift): the
+    // test "some particle moved |h (s - s_at_build)|^2 > limit_sq", or rebuild_now when the
+    // cell's strain alone has used up the skin (or the particle count changed). Same decision
+    // as needs_rebuild for the same s and cell h.
+    struct DisplacementTest {
+        bool rebuild_now = true;
+        double limit_sq = 0.0;
+        const std::vector<Vec3>* s_at_build = nullptr;
+    };
+    DisplacementTest displacement_test(std::size_t n, const Mat3& h) const;
 
     const PairList& pairs() const { return pairs_; }
     NeighborState state() const {

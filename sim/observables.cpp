@@ -11,9 +11,14 @@ Mat3 kinetic_stress_sum(const Particles& p) {
     return sum;
 }
 
-Mat3 cauchy_stress(const Particles& p, const Cell& cell, const Mat3& contact_virial) {
-    const Mat3 total = kinetic_stress_sum(p) + contact_virial;
+Mat3 cauchy_stress_from_sums(const Mat3& kinetic_sum, const Mat3& contact_virial,
+                             const Cell& cell) {
+    const Mat3 total = kinetic_sum + contact_virial;
     return 0.5 * (total + total.transpose()) / cell.volume();
+}
+
+Mat3 cauchy_stress(const Particles& p, const Cell& cell, const Mat3& contact_virial) {
+    return cauchy_stress_from_sums(kinetic_stress_sum(p), contact_virial, cell);
 }
 
 StressInvariants stress_invariants(const Mat3& sigma) {

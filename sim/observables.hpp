@@ -8,6 +8,9 @@ namespace flowarrest::sim {
 
 // Sum over particles of m u (x) u, with u the velocity relative to the affine flow.
 Mat3 kinetic_stress_sum(const Particles& p);
+// The Cauchy stress from the two sums: (K + W)/V symmetrised (cauchy_stress with K given).
+Mat3 cauchy_stress_from_sums(const Mat3& kinetic_sum, const Mat3& contact_virial,
+                             const Cell& cell);
 
 // Cauchy stress (1/V) [sum m u (x) u + sum_contacts r_ij (x) F_ij], symmetrised
 // (frictional contacts make the contact sum slightly asymmetric).

@@ -158,13 +158,16 @@ void Simulation::step() {
         stress_valid_ = true;
     }
     driver_->half_kick(cell_, needs_stress ? stress_cache_ : zero, dt);
-    kick_particles(particles_, cell_.velocity_gradient(), dt, rotate);
-    drift(particles_, cell_, dt, step_ + 1);
+    // Half kick, drift and the list's displacement test in one pass (docs/performance.md,
+    // "Fused passes"); the same decision and bits as kick_particles, drift, needs_rebuild.
+    const DriftPlan plan = plan_drift(cell_, dt, step_ + 1);
+    const NeighborList::DisplacementTest test =
+        neighbors_.displacement_test(particles_.size(), plan.h_new);
+    const bool moved_past_skin = kick_and_drift(particles_, cell_, plan, dt, rotate, test);
     ++step_;
     const double t1 = omp_get_wtime();
 
-    const bool must_rebuild =
-        cell_.needs_reduction() || neighbors_.needs_rebuild(particles_.s, cell_);
+    const bool must_rebuild = cell_.needs_reduction() || test.rebuild_now || moved_past_skin;
     double t2 = omp_get_wtime();
     if (must_rebuild) {
         rebuild_list();
@@ -172,10 +175,12 @@ void Simulation::step() {
     }
     recompute_forces();
     const double t3 = omp_get_wtime();
-    kick_particles(particles_, cell_.velocity_gradient(), dt, rotate);
+    // The second half kick, with the kinetic part of the stress summed in the same pass.
+    const Mat3 kinetic = kick_particles_and_kinetic_sum(particles_, cell_.velocity_gradient(),
+                                                        dt, rotate, needs_stress);
     stress_valid_ = false; // u and the virial are new
     if (needs_stress) {
-        stress_cache_ = stress();
+        stress_cache_ = cauchy_stress_from_sums(kinetic, sums_.virial, cell_);
         stress_valid_ = true;
     }
     driver_->half_kick(cell_, needs_stress ? stress_cache_ : zero, dt);
