@@ -311,6 +311,12 @@ ProfilePoint profile_at(const FitSetup& setup, const DivergenceOptions& options,
     opt.set_xtol_rel(1e-10);
     opt.set_ftol_rel(1e-13);
     opt.set_maxeval(5000);
+    // The trust region's own first steps (as in trust_region): NLopt's default scales them
+    // to the bounds, which for ln A (+-700) is a useless first step.
+    std::vector<double> step{0.25 * std::max(start.x[1], 0.1), 0.5};
+    if (problem.fit_t0)
+        step.push_back(0.1);
+    opt.set_initial_step(step);
     std::vector<double> v(start.x.begin() + 1, start.x.end());
     for (std::size_t k = 0; k < v.size(); ++k)
         v[k] = std::clamp(v[k], setup.lower[k + 1], setup.upper[k + 1]);
@@ -465,8 +471,78 @@ void set_verdict(const FitSetup& setup, const std::vector<double>& xf,
     fit.message = os.str();
 }
 
+// The residuals with ln(mu_c - max mu) held: GSL sees (alpha, ln A[, t0]) only.
+struct HeldProblem {
+    const Problem* problem;
+    double log_gap;
+    void full(const gsl_vector* x, double* out) const {
+        out[0] = log_gap;
+        for (std::size_t k = 0; k + 1 < problem->p(); ++k)
+            out[k + 1] = gsl_vector_get(x, k);
+    }
+};
+int gsl_f_held(const gsl_vector* x, void* data, gsl_vector* f) {
+    const auto* held = static_cast<const HeldProblem*>(data);
+    double u[4];
+    held->full(x, u);
+    for (std::size_t i = 0; i < held->problem->mu.size(); ++i)
+        gsl_vector_set(f, i, held->problem->residual(i, u, nullptr));
+    return GSL_SUCCESS;
+}
+int gsl_df_held(const gsl_vector* x, void* data, gsl_matrix* J) {
+    const auto* held = static_cast<const HeldProblem*>(data);
+    double u[4], row[4];
+    held->full(x, u);
+    for (std::size_t i = 0; i < held->problem->mu.size(); ++i) {
+        held->problem->residual(i, u, row);
+        for (std::size_t k = 0; k + 1 < held->problem->p(); ++k)
+            gsl_matrix_set(J, i, k, row[k + 1]);
+    }
+    return GSL_SUCCESS;
+}
+
+// Levenberg-Marquardt polish of the held fit (as lm_polish): kept when it stays inside the
+// bounds and does not worsen chi^2; otherwise BOBYQA's optimum stands (t0 on a bound, say).
+std::vector<double> lm_polish_held(const FitSetup& setup, const std::vector<double>& from,
+                                   int& iterations) {
+    const Problem& problem = setup.problem;
+    const std::size_t n = problem.mu.size(), q = problem.p() - 1;
+    HeldProblem held{&problem, from[0]};
+    gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
+    params.trs = gsl_multifit_nlinear_trs_lm;
+    params.scale = gsl_multifit_nlinear_scale_more;
+    std::unique_ptr<gsl_multifit_nlinear_workspace, WorkspaceDeleter> w(
+        gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, q));
+    gsl_multifit_nlinear_fdf fdf;
+    fdf.f = gsl_f_held;
+    fdf.df = gsl_df_held;
+    fdf.fvv = nullptr;
+    fdf.n = n;
+    fdf.p = q;
+    fdf.params = &held;
+    std::vector<double> xb(from.begin() + 1, from.end());
+    gsl_vector_view x0 = gsl_vector_view_array(xb.data(), q);
+    if (!w || gsl_multifit_nlinear_init(&x0.vector, &fdf, w.get()) != GSL_SUCCESS)
+        return from;
+    int info = 0;
+    const int rc =
+        gsl_multifit_nlinear_driver(500, 1e-14, 1e-14, 1e-14, nullptr, nullptr, &info, w.get());
+    iterations = static_cast<int>(gsl_multifit_nlinear_niter(w.get()));
+    std::vector<double> candidate(from.size());
+    held.full(gsl_multifit_nlinear_position(w.get()), candidate.data());
+    bool inside = true;
+    for (std::size_t k = 1; k < candidate.size(); ++k)
+        inside = inside && candidate[k] >= setup.lower[k] && candidate[k] <= setup.upper[k];
+    const bool converged = rc == GSL_SUCCESS || rc == GSL_EMAXITER || rc == GSL_ENOPROG;
+    if (converged && inside &&
+        problem.chi2(candidate.data()) <= problem.chi2(from.data()) * (1.0 + 1e-12))
+        return candidate;
+    return from;
+}
+
 // mu_c held at options.mu_c_value: chi^2 minimised over (alpha, ln A[, t0]) at that gap (the
-// profile's inner problem, BOBYQA from the alpha scan); errors of those parameters only.
+// profile's inner problem, BOBYQA from the alpha scan, then the LM polish); errors of those
+// parameters only.
 DivergenceFit fit_with_mu_c_held(const FitSetup& setup, const DivergenceOptions& options,
                                  DivergenceFit fit) {
     const Problem& problem = setup.problem;
@@ -480,17 +556,18 @@ DivergenceFit fit_with_mu_c_held(const FitSetup& setup, const DivergenceOptions&
         fit.message = "no starting point with A > 0: tbar does not grow towards larger mu";
         return fit;
     }
+    const std::vector<double> x = lm_polish_held(setup, held.x, fit.iterations_lm);
     const std::size_t n = problem.mu.size(), p = problem.p();
     fit.mu_c = options.mu_c_value;
-    fit.alpha = held.x[1];
-    fit.A = std::exp(held.x[2]);
-    fit.t0 = problem.t0(held.x.data());
-    fit.chi2 = problem.chi2(held.x.data());
+    fit.alpha = x[1];
+    fit.A = std::exp(x[2]);
+    fit.t0 = problem.t0(x.data());
+    fit.chi2 = problem.chi2(x.data());
     fit.dof = static_cast<int>(n) - static_cast<int>(p - 1);
     fit.reduced_chi2 = fit.dof > 0 ? fit.chi2 / fit.dof : 0.0;
-    set_standard_errors(setup, held.x, fit, true);
+    set_standard_errors(setup, x, fit, true);
     fit.se_mu_c = 0.0;
-    set_verdict(setup, held.x, options, "", fit);
+    set_verdict(setup, x, options, "", fit);
     return fit;
 }
 

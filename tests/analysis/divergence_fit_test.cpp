@@ -275,6 +275,33 @@ TEST(DivergenceFit, HeldMuCAtTheFreeOptimumIsTheFreeFitWithASmallerAlphaError) {
     EXPECT_LE(held.se_alpha, free_fit.se_alpha * (1 + 1e-9));
 }
 
+TEST(DivergenceFit, HeldMuCMatchesScipyLeastSquaresOnTheSameData) {
+    // tests/data/make_reference.py: scipy least_squares (trf, then lm) of (alpha, ln A, t0)
+    // at mu_c = 0.352 and 0.36, weighted, both residual modes; se_alpha from (J^T J)^-1.
+    const auto data = read_tsv(data_path("divergence_points.tsv"));
+    const auto ref = read_tsv(data_path("divergence_held.ref.tsv"));
+    ASSERT_EQ(ref.rows.size(), 4u);
+    for (const auto& row : ref.rows) {
+        DivergenceOptions options;
+        options.fix_mu_c = true;
+        options.mu_c_value = std::stod(row[0]);
+        options.residuals =
+            row[1] == "relative" ? DivergenceResiduals::relative : DivergenceResiduals::linear;
+        const auto fit = fit_divergence(data.column("mu"), data.column("tbar"),
+                                        data.column("tbar_lo"), data.column("tbar_hi"), options);
+        ASSERT_TRUE(fit.ok()) << row[0] << " " << row[1] << ": " << fit.message;
+        // Issue 4's bound for the fit (1e-6 relative against an independent least squares);
+        // the error's from the same J^T J at the optimum, 1e-4 (it moves with the optimum's
+        // last digits).
+        EXPECT_LT(rel(fit.alpha, std::stod(row[2])), 1e-6) << row[0] << " " << row[1];
+        EXPECT_LT(rel(fit.t0, std::stod(row[3])), 1e-6) << row[0] << " " << row[1];
+        EXPECT_LT(rel(fit.A, std::stod(row[4])), 1e-5) << row[0] << " " << row[1];
+        EXPECT_LT(rel(fit.chi2, std::stod(row[5])), 1e-6) << row[0] << " " << row[1];
+        EXPECT_LT(rel(fit.se_alpha, std::stod(row[6])), 1e-4) << row[0] << " " << row[1];
+        EXPECT_EQ(fit.dof, 5);
+    }
+}
+
 TEST(DivergenceFit, HeldMuCMustLieAboveEveryPoint) {
     const std::vector<double> mu{0.1, 0.2, 0.25, 0.28};
     const auto p = exact_points(mu, 0.3, 1.0, 0.0, 5.0);

@@ -195,3 +195,27 @@ with open(os.path.join(out, "ks_two_sample.tsv"), "w") as f:
         f.write("sample\t%d\ta\t%s\n" % (k, ",".join(repr(float(v)) for v in a)))
         f.write("sample\t%d\tb\t%s\n" % (k, ",".join(repr(float(v)) for v in b)))
         f.write("expect\t%d\t%r\t%r\n" % (k, float(r.statistic), float(r.pvalue)))
+
+# The divergence fit with mu_c held (postprocess powerlaw --fix-mu-c) on the same points:
+# (alpha, ln A, t0) by least squares at mu_c = 0.352 and 0.36, both residual modes, and
+# alpha's standard error from (J^T J)^-1 (absolute: the weights are the intervals'; with t0
+# on its bound, as at 0.36, the errors of the free coordinates are not comparable and the
+# test leaves them out).
+rows = []
+for held in (0.352, 0.36):
+    for mode in ("relative", "linear"):
+        sig = (np.log(hi) - np.log(lo)) / (2 * z) if mode == "relative" else (hi - lo) / (2 * z)
+
+        def res(p):
+            al, la, t = p
+            f = t + np.exp(la) * (held - mu) ** (-al)
+            return (np.log(f) - np.log(tbar)) / sig if mode == "relative" else (f - tbar) / sig
+
+        # Bounded (trf only): at 0.36 the optimum lies on t0 = min(tbar), our bound too.
+        r = optimize.least_squares(res, [1.2, np.log(2.5), 400.0], method="trf",
+                                   bounds=([1e-8, -700, 0.0], [20.0, 700, tbar.min()]),
+                                   xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=100000)
+        cov = np.linalg.inv(r.jac.T @ r.jac)
+        rows.append((held, mode, float(r.x[0]), float(r.x[2]), float(np.exp(r.x[1])),
+                     float(2 * r.cost), float(np.sqrt(cov[0, 0]))))
+write("divergence_held.ref.tsv", ["mu_c", "residuals", "alpha", "t0", "A", "chi2", "se_alpha"], rows)
