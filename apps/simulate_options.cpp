@@ -179,15 +179,18 @@ const std::vector<Preset>& presets() {
          {{"dt", "0.06"}}},
         {"paper",
          "the PRL's scene (data/scenes/paper.ini): N = 1e4, t_max = 2e5 (1e7 steps), "
-         "dt = 0.02, p = 1e-4, phi0 = 0.05, width 0.1; arrest threshold 3e-8, since the "
-         "PRL's 1e-9 lies below the arrested floor at N = 1e4 under this cell",
+         "dt = 0.02, p = 1e-4, phi0 = 0.05, width 0.1, under the PRL's six-component cell "
+         "(control cauchy: its mu_1 = 0.355 at mu_s = 1 against the PRL's mu_c = 0.35, "
+         "docs/reproduction.md); arrest threshold 1e-7, since the PRL's 1e-9 lies below "
+         "that cell's arrested floor at N = 1e4 (3.0e-8, docs/simulate.md)",
          {{"n", "10000"},
           {"t-max", "2e5"},
           {"dt", "0.02"},
           {"p", "1e-4"},
           {"phi0", "0.05"},
           {"width", "0.1"},
-          {"gamma-dot-min", "3e-8"}}},
+          {"control", "cauchy"},
+          {"gamma-dot-min", "1e-7"}}},
     };
     return all;
 }

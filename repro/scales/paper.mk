@@ -11,8 +11,9 @@
 # ratios 0.12-0.15 under today's cells, far below mu_c.)
 N := 10000
 SCENE := $(ROOT)/data/scenes/paper.ini
-# The arrest threshold 1e-7, not paper.ini's 3e-8: under this cell the floor of an arrested
-# packing at N = 1e4 is 3.0e-8 (docs/simulate.md, "The noise floor after arrest").
+# The PRL's cell and the arrest threshold 1e-7 (under this cell the floor of an arrested
+# packing at N = 1e4 is 3.0e-8: docs/simulate.md, "The noise floor after arrest"); paper.ini
+# sets both since session 11, and the options say it again here.
 SIM_OPTIONS := --control cauchy --gamma-dot-min 1e-7
 T_MAX := 2e5
 SEEDS := $(shell seq 1 1000)

@@ -274,13 +274,15 @@ std::map<std::string, std::string> parameters_of(const fs::path& series) {
 
 TEST_F(SimulateCli, PresetsFillWhatNeitherTheSceneNorTheCommandLineGave) {
     const fs::path series = dir_ / "series.tsv";
-    // paper: N = 1e4, t_max 2e5, threshold 3e-8; the explicit --n and --t-max win.
+    // paper: N = 1e4, t_max 2e5, the PRL's cell, threshold 1e-7; the explicit --n and
+    // --t-max win.
     ASSERT_EQ(run("--preset paper --n 100 --t-max 10 --timeseries " + series.string()).code, 0);
     auto p = parameters_of(series);
     EXPECT_EQ(p["preset"], "paper");
     EXPECT_EQ(p["n"], "100");
     EXPECT_EQ(p["t_max"], "10");
-    EXPECT_EQ(p["gamma_dot_min"], "3e-08");
+    EXPECT_EQ(p["gamma_dot_min"], "1e-07");
+    EXPECT_EQ(p["control"], "cauchy");
     EXPECT_EQ(p["dt"], "0.02");
     // fast changes dt; a scene's dt wins over it, the command line over both.
     const fs::path scene = file("dt.ini", "dt = 0.03\nn = 100\n");
