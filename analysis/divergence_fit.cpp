@@ -363,46 +363,59 @@ Candidate trust_region(const FitSetup& setup, const Candidate& start, int& evalu
     return result;
 }
 
-// Levenberg-Marquardt polish (GSL, trust-region driver with the LM subproblem); keeps the
-// trust-region optimum unless the polish stays inside the bounds and does not worsen chi^2.
-std::vector<double> lm_polish(const FitSetup& setup, const Candidate& from, int& iterations,
-                              std::string& note) {
-    const Problem& problem = setup.problem;
-    const std::size_t n = problem.mu.size(), p = problem.p();
+// GSL's Levenberg-Marquardt (trust-region driver with the LM subproblem, More scaling) from
+// x0 on the residuals fdf; the end point, and whether the driver converged (or stopped at its
+// iteration limit or for lack of progress, whose point is still usable).
+struct LmResult {
+    std::vector<double> x;
+    bool usable = false;
+    int iterations = 0;
+};
+LmResult run_lm(gsl_multifit_nlinear_fdf& fdf, std::vector<double> x0) {
+    LmResult out;
     gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
     params.trs = gsl_multifit_nlinear_trs_lm;
     params.scale = gsl_multifit_nlinear_scale_more;
     std::unique_ptr<gsl_multifit_nlinear_workspace, WorkspaceDeleter> w(
-        gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, p));
+        gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, fdf.n, fdf.p));
+    gsl_vector_view start = gsl_vector_view_array(x0.data(), fdf.p);
+    if (!w || gsl_multifit_nlinear_init(&start.vector, &fdf, w.get()) != GSL_SUCCESS)
+        return out;
+    int info = 0;
+    const int rc =
+        gsl_multifit_nlinear_driver(500, 1e-14, 1e-14, 1e-14, nullptr, nullptr, &info, w.get());
+    out.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w.get()));
+    const gsl_vector* xs = gsl_multifit_nlinear_position(w.get());
+    out.x.assign(xs->data, xs->data + fdf.p);
+    out.usable = rc == GSL_SUCCESS || rc == GSL_EMAXITER || rc == GSL_ENOPROG;
+    return out;
+}
+
+// Levenberg-Marquardt polish of the trust-region optimum; keeps that optimum unless the
+// polish stays inside the bounds and does not worsen chi^2.
+std::vector<double> lm_polish(const FitSetup& setup, const Candidate& from, int& iterations,
+                              std::string& note) {
+    const Problem& problem = setup.problem;
     gsl_multifit_nlinear_fdf fdf;
     fdf.f = gsl_f;
     fdf.df = gsl_df;
     fdf.fvv = nullptr;
-    fdf.n = n;
-    fdf.p = p;
+    fdf.n = problem.mu.size();
+    fdf.p = problem.p();
     fdf.params = const_cast<Problem*>(&problem);
-    std::vector<double> xb = from.x;
-    gsl_vector_view x0 = gsl_vector_view_array(xb.data(), p);
-    if (w && gsl_multifit_nlinear_init(&x0.vector, &fdf, w.get()) == GSL_SUCCESS) {
-        int info = 0;
-        const int rc =
-            gsl_multifit_nlinear_driver(500, 1e-14, 1e-14, 1e-14, nullptr, nullptr, &info, w.get());
-        iterations = static_cast<int>(gsl_multifit_nlinear_niter(w.get()));
-        const gsl_vector* xs = gsl_multifit_nlinear_position(w.get());
-        std::vector<double> candidate(xs->data, xs->data + p);
-        bool inside = true;
-        for (std::size_t k = 0; k < p; ++k)
-            inside = inside && candidate[k] >= setup.lower[k] && candidate[k] <= setup.upper[k];
-        const double c = problem.chi2(candidate.data());
-        if ((rc == GSL_SUCCESS || rc == GSL_EMAXITER || rc == GSL_ENOPROG) && inside &&
-            c <= from.chi2 * (1.0 + 1e-12))
-            return candidate;
-        if (!inside) {
-            note = "; the LM polish left the bounds, so the trust-region optimum is kept";
-            return from.x;
-        }
+    const LmResult lm = run_lm(fdf, from.x);
+    iterations = lm.iterations;
+    if (lm.x.empty()) {
+        note = "; the LM polish did not improve";
+        return from.x;
     }
-    note = "; the LM polish did not improve";
+    bool inside = true;
+    for (std::size_t k = 0; k < lm.x.size(); ++k)
+        inside = inside && lm.x[k] >= setup.lower[k] && lm.x[k] <= setup.upper[k];
+    if (lm.usable && inside && problem.chi2(lm.x.data()) <= from.chi2 * (1.0 + 1e-12))
+        return lm.x;
+    note = inside ? "; the LM polish did not improve"
+                  : "; the LM polish left the bounds, so the trust-region optimum is kept";
     return from.x;
 }
 
@@ -506,35 +519,24 @@ int gsl_df_held(const gsl_vector* x, void* data, gsl_matrix* J) {
 std::vector<double> lm_polish_held(const FitSetup& setup, const std::vector<double>& from,
                                    int& iterations) {
     const Problem& problem = setup.problem;
-    const std::size_t n = problem.mu.size(), q = problem.p() - 1;
     HeldProblem held{&problem, from[0]};
-    gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
-    params.trs = gsl_multifit_nlinear_trs_lm;
-    params.scale = gsl_multifit_nlinear_scale_more;
-    std::unique_ptr<gsl_multifit_nlinear_workspace, WorkspaceDeleter> w(
-        gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, q));
     gsl_multifit_nlinear_fdf fdf;
     fdf.f = gsl_f_held;
     fdf.df = gsl_df_held;
     fdf.fvv = nullptr;
-    fdf.n = n;
-    fdf.p = q;
+    fdf.n = problem.mu.size();
+    fdf.p = problem.p() - 1;
     fdf.params = &held;
-    std::vector<double> xb(from.begin() + 1, from.end());
-    gsl_vector_view x0 = gsl_vector_view_array(xb.data(), q);
-    if (!w || gsl_multifit_nlinear_init(&x0.vector, &fdf, w.get()) != GSL_SUCCESS)
+    const LmResult lm = run_lm(fdf, std::vector<double>(from.begin() + 1, from.end()));
+    iterations = lm.iterations;
+    if (lm.x.empty())
         return from;
-    int info = 0;
-    const int rc =
-        gsl_multifit_nlinear_driver(500, 1e-14, 1e-14, 1e-14, nullptr, nullptr, &info, w.get());
-    iterations = static_cast<int>(gsl_multifit_nlinear_niter(w.get()));
-    std::vector<double> candidate(from.size());
-    held.full(gsl_multifit_nlinear_position(w.get()), candidate.data());
+    std::vector<double> candidate{from[0]};
+    candidate.insert(candidate.end(), lm.x.begin(), lm.x.end());
     bool inside = true;
     for (std::size_t k = 1; k < candidate.size(); ++k)
         inside = inside && candidate[k] >= setup.lower[k] && candidate[k] <= setup.upper[k];
-    const bool converged = rc == GSL_SUCCESS || rc == GSL_EMAXITER || rc == GSL_ENOPROG;
-    if (converged && inside &&
+    if (lm.usable && inside &&
         problem.chi2(candidate.data()) <= problem.chi2(from.data()) * (1.0 + 1e-12))
         return candidate;
     return from;

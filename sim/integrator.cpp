@@ -80,6 +80,43 @@ struct KickDriftArrays {
     const double* __restrict s0;
 };
 
+// One particle's half kick, the body every pass shares: u_i <- E (E u_i + c F_i) (affine
+// cell) or u_i + c F_i, with c = (dt/2)/m_i, and omega_i += (dt/2) T_i / I_i; the new u_i is
+// also left in ux, uy, uz. Always inlined, so that the caller's loop still vectorises.
+template <bool Affine, bool Rotate>
+[[gnu::always_inline]] inline void
+kick_one(double* __restrict u, double* __restrict omega, const double* __restrict force,
+         const double* __restrict torque, const double* __restrict inv_mass,
+         const double* __restrict inv_inertia, std::int64_t i, const Matrix9& E, double half_dt,
+         double& ux, double& uy, double& uz) {
+    const std::int64_t k = 3 * i;
+    const double c = half_dt * inv_mass[i];
+    ux = u[k];
+    uy = u[k + 1];
+    uz = u[k + 2];
+    if constexpr (Affine) {
+        const double vx = E.a00 * ux + E.a01 * uy + E.a02 * uz + c * force[k];
+        const double vy = E.a10 * ux + E.a11 * uy + E.a12 * uz + c * force[k + 1];
+        const double vz = E.a20 * ux + E.a21 * uy + E.a22 * uz + c * force[k + 2];
+        ux = E.a00 * vx + E.a01 * vy + E.a02 * vz;
+        uy = E.a10 * vx + E.a11 * vy + E.a12 * vz;
+        uz = E.a20 * vx + E.a21 * vy + E.a22 * vz;
+    } else {
+        ux += c * force[k];
+        uy += c * force[k + 1];
+        uz += c * force[k + 2];
+    }
+    u[k] = ux;
+    u[k + 1] = uy;
+    u[k + 2] = uz;
+    if constexpr (Rotate) {
+        const double ci = half_dt * inv_inertia[i];
+        omega[k] += ci * torque[k];
+        omega[k + 1] += ci * torque[k + 1];
+        omega[k + 2] += ci * torque[k + 2];
+    }
+}
+
 // The loop itself: the arrays as __restrict parameters and the matrices by value (a
 // reference could alias the stores, which kept GCC from vectorising: "no vectype").
 template <bool Affine, bool Rotate, bool Check>
@@ -94,29 +131,9 @@ bool kick_and_drift_kernel(double* __restrict u, double* __restrict omega,
     int exceeded = 0;
     for (std::int64_t i = begin; i < end; ++i) {
         const std::int64_t k = 3 * i;
-        const double c = half_dt * inv_mass[i];
-        double ux = u[k], uy = u[k + 1], uz = u[k + 2];
-        if constexpr (Affine) {
-            const double vx = E.a00 * ux + E.a01 * uy + E.a02 * uz + c * force[k];
-            const double vy = E.a10 * ux + E.a11 * uy + E.a12 * uz + c * force[k + 1];
-            const double vz = E.a20 * ux + E.a21 * uy + E.a22 * uz + c * force[k + 2];
-            ux = E.a00 * vx + E.a01 * vy + E.a02 * vz;
-            uy = E.a10 * vx + E.a11 * vy + E.a12 * vz;
-            uz = E.a20 * vx + E.a21 * vy + E.a22 * vz;
-        } else {
-            ux += c * force[k];
-            uy += c * force[k + 1];
-            uz += c * force[k + 2];
-        }
-        u[k] = ux;
-        u[k + 1] = uy;
-        u[k + 2] = uz;
-        if constexpr (Rotate) {
-            const double ci = half_dt * inv_inertia[i];
-            omega[k] += ci * torque[k];
-            omega[k + 1] += ci * torque[k + 1];
-            omega[k + 2] += ci * torque[k + 2];
-        }
+        double ux, uy, uz;
+        kick_one<Affine, Rotate>(u, omega, force, torque, inv_mass, inv_inertia, i, E, half_dt,
+                                 ux, uy, uz);
         const double sx = s[k] + (step_map.a00 * ux + step_map.a01 * uy + step_map.a02 * uz);
         const double sy = s[k + 1] + (step_map.a10 * ux + step_map.a11 * uy + step_map.a12 * uz);
         const double sz = s[k + 2] + (step_map.a20 * ux + step_map.a21 * uy + step_map.a22 * uz);
@@ -189,30 +206,9 @@ Mat3 kick_and_sum_loop(double* __restrict u, double* __restrict omega,
                        double half_dt) {
     double k00 = 0, k01 = 0, k02 = 0, k10 = 0, k11 = 0, k12 = 0, k20 = 0, k21 = 0, k22 = 0;
     for (std::int64_t i = 0; i < n; ++i) {
-        const std::int64_t k = 3 * i;
-        const double c = half_dt * inv_mass[i];
-        double ux = u[k], uy = u[k + 1], uz = u[k + 2];
-        if constexpr (Affine) {
-            const double vx = E.a00 * ux + E.a01 * uy + E.a02 * uz + c * force[k];
-            const double vy = E.a10 * ux + E.a11 * uy + E.a12 * uz + c * force[k + 1];
-            const double vz = E.a20 * ux + E.a21 * uy + E.a22 * uz + c * force[k + 2];
-            ux = E.a00 * vx + E.a01 * vy + E.a02 * vz;
-            uy = E.a10 * vx + E.a11 * vy + E.a12 * vz;
-            uz = E.a20 * vx + E.a21 * vy + E.a22 * vz;
-        } else {
-            ux += c * force[k];
-            uy += c * force[k + 1];
-            uz += c * force[k + 2];
-        }
-        u[k] = ux;
-        u[k + 1] = uy;
-        u[k + 2] = uz;
-        if constexpr (Rotate) {
-            const double ci = half_dt * inv_inertia[i];
-            omega[k] += ci * torque[k];
-            omega[k + 1] += ci * torque[k + 1];
-            omega[k + 2] += ci * torque[k + 2];
-        }
+        double ux, uy, uz;
+        kick_one<Affine, Rotate>(u, omega, force, torque, inv_mass, inv_inertia, i, E, half_dt,
+                                 ux, uy, uz);
         // In particle order (no reassociation: -ffp-contract=off, no -ffast-math), so the
         // same sum as kinetic_stress_sum's up to its own evaluation order.
         const double m = mass[i];
@@ -239,30 +235,9 @@ void kick_kernel(double* __restrict u, double* __restrict omega, const double* _
                  const double* __restrict inv_inertia, std::int64_t begin, std::int64_t end,
                  const Matrix9 E, const double half_dt) {
     for (std::int64_t i = begin; i < end; ++i) {
-        const std::int64_t k = 3 * i;
-        const double c = half_dt * inv_mass[i];
-        double ux = u[k], uy = u[k + 1], uz = u[k + 2];
-        if constexpr (Affine) {
-            const double vx = E.a00 * ux + E.a01 * uy + E.a02 * uz + c * force[k];
-            const double vy = E.a10 * ux + E.a11 * uy + E.a12 * uz + c * force[k + 1];
-            const double vz = E.a20 * ux + E.a21 * uy + E.a22 * uz + c * force[k + 2];
-            ux = E.a00 * vx + E.a01 * vy + E.a02 * vz;
-            uy = E.a10 * vx + E.a11 * vy + E.a12 * vz;
-            uz = E.a20 * vx + E.a21 * vy + E.a22 * vz;
-        } else {
-            ux += c * force[k];
-            uy += c * force[k + 1];
-            uz += c * force[k + 2];
-        }
-        u[k] = ux;
-        u[k + 1] = uy;
-        u[k + 2] = uz;
-        if constexpr (Rotate) {
-            const double ci = half_dt * inv_inertia[i];
-            omega[k] += ci * torque[k];
-            omega[k + 1] += ci * torque[k + 1];
-            omega[k + 2] += ci * torque[k + 2];
-        }
+        double ux, uy, uz;
+        kick_one<Affine, Rotate>(u, omega, force, torque, inv_mass, inv_inertia, i, E, half_dt,
+                                 ux, uy, uz);
     }
 }
 
