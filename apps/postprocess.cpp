@@ -180,14 +180,8 @@ postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::
 
 // --fix-mu-c VALUE (every group) or GROUP=VALUE,GROUP=VALUE (per group).
 double parse_fix_mu_c_number(const std::string& text, const std::string& whole) {
-    std::size_t used = 0;
     double v = 0;
-    try {
-        v = std::stod(text, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (used == 0 || used != text.size() || !std::isfinite(v))
+    if (!cli::parse_number(text, v) || !std::isfinite(v))
         throw ConfigError("--fix-mu-c: '" + text + "' is not a number (in '" + whole +
                           "'; expected VALUE or GROUP=VALUE,...)");
     return v;

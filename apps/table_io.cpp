@@ -48,7 +48,8 @@ char detect_delimiter(const std::string& line) {
     return ' ';
 }
 
-// Parses a whole field as a double; false when it is not a number.
+} // namespace
+
 bool parse_number(const std::string& field, double& value) {
     if (field.empty())
         return false;
@@ -57,8 +58,6 @@ bool parse_number(const std::string& field, double& value) {
     value = std::strtod(field.c_str(), &end);
     return end == field.c_str() + field.size() && errno != ERANGE;
 }
-
-} // namespace
 
 long Table::find(const std::string& name) const {
     for (std::size_t c = 0; c < columns.size(); ++c)

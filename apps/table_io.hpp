@@ -35,4 +35,7 @@ Table read_table(std::istream& in, const std::string& source);
 // "-" reads stdin.
 Table read_table_file(const std::string& path);
 
+// Parses a whole field as a double; false when it is not one (also on overflow).
+bool parse_number(const std::string& field, double& value);
+
 } // namespace flowarrest::cli

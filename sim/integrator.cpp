@@ -9,31 +9,9 @@
 
 #include <cstdint>
 #include <string>
+#include <type_traits>
 
 namespace flowarrest::sim {
-
-void drift(Particles& p, Cell& cell, double dt, long step) {
-    const Mat3& L = cell.velocity_gradient();
-    Mat3 h_mid_inv = cell.h_inv();
-    if (!L.isZero(0.0)) {
-        const Mat3 h_mid = exp_upper_triangular(L, 0.5 * dt) * cell.h();
-        h_mid_inv = h_mid.inverse();
-        const Mat3 h_new = exp_upper_triangular(L, dt) * cell.h();
-        if (!Cell::validate(h_new).empty())
-            throw NumericalError("step " + std::to_string(step) +
-                                 ": cell matrix h became non-finite or inverted (blown-up run)");
-        cell.set_h(h_new);
-    }
-    const Mat3 h = cell.h();
-    const Mat3 step_map = dt * h_mid_inv;
-    const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-    for (std::int64_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        p.s[i] += step_map * p.u[i];
-        p.x[i] = h * p.s[i];
-    }
-}
 
 DriftPlan plan_drift(const Cell& cell, double dt, long step) {
     const Mat3& L = cell.velocity_gradient();
@@ -52,6 +30,22 @@ DriftPlan plan_drift(const Cell& cell, double dt, long step) {
     return plan;
 }
 
+// The unfused reference of kick_and_drift's drift (Eigen's products; the tests compare them).
+void drift(Particles& p, Cell& cell, double dt, long step) {
+    const DriftPlan plan = plan_drift(cell, dt, step);
+    if (plan.moves_cell)
+        cell.set_h(plan.h_new);
+    const Mat3 h = cell.h();
+    const Mat3 step_map = dt * plan.h_mid_inv;
+    const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        p.s[i] += step_map * p.u[i];
+        p.x[i] = h * p.s[i];
+    }
+}
+
 namespace {
 
 // The fused passes in components over the Vec3 arrays (three doubles each, contiguous), with
@@ -66,18 +60,6 @@ struct Matrix9 {
     explicit Matrix9(const Mat3& m)
         : a00(m(0, 0)), a01(m(0, 1)), a02(m(0, 2)), a10(m(1, 0)), a11(m(1, 1)), a12(m(1, 2)),
           a20(m(2, 0)), a21(m(2, 1)), a22(m(2, 2)) {}
-};
-
-struct KickDriftArrays {
-    double* __restrict u;
-    double* __restrict omega;
-    double* __restrict s;
-    double* __restrict x;
-    const double* __restrict force;
-    const double* __restrict torque;
-    const double* __restrict inv_mass;
-    const double* __restrict inv_inertia;
-    const double* __restrict s0;
 };
 
 // One particle's half kick, the body every pass shares: u_i <- E (E u_i + c F_i) (affine
@@ -118,9 +100,11 @@ kick_one(double* __restrict u, double* __restrict omega, const double* __restric
 }
 
 // The loop itself: the arrays as __restrict parameters and the matrices by value (a
-// reference could alias the stores, which kept GCC from vectorising: "no vectype").
+// reference could alias the stores, which kept GCC from vectorising: "no vectype"). Never
+// inlined: inlined into its caller, the parameters' __restrict and copies are lost and the
+// loop runs scalar again (measured: integration 0.23 s against 0.095 s at N = 1e3).
 template <bool Affine, bool Rotate, bool Check>
-bool kick_and_drift_kernel(double* __restrict u, double* __restrict omega,
+[[gnu::noinline]] bool kick_and_drift_kernel(double* __restrict u, double* __restrict omega,
                            double* __restrict s, double* __restrict x,
                            const double* __restrict force, const double* __restrict torque,
                            const double* __restrict inv_mass,
@@ -154,52 +138,39 @@ bool kick_and_drift_kernel(double* __restrict u, double* __restrict omega,
     return exceeded != 0;
 }
 
-// Particles [begin, end); a plain loop (no OpenMP pragma on it, which kept GCC from taking
-// the vectorised path inside the outlined function: measured scalar).
-template <bool Affine, bool Rotate, bool Check>
-bool kick_and_drift_range(const KickDriftArrays& a, std::int64_t begin, std::int64_t end,
-                          Matrix9 E, Matrix9 step_map, Matrix9 h, double half_dt,
-                          double limit_sq) {
-    return kick_and_drift_kernel<Affine, Rotate, Check>(
-        a.u, a.omega, a.s, a.x, a.force, a.torque, a.inv_mass, a.inv_inertia, a.s0, begin, end,
-        E, step_map, h, half_dt, limit_sq);
-}
-
-// One static block of particles per thread (each particle's update is independent, so the
-// result does not depend on the thread count).
-template <bool Affine, bool Rotate, bool Check>
-bool kick_and_drift_loop(const KickDriftArrays& a, std::int64_t n, const Matrix9& E,
-                         const Matrix9& step_map, const Matrix9& h, double half_dt,
-                         double limit_sq) {
+// f(begin, end) over [0, n): one call on one thread below kMinParallelItems (or with one
+// thread), else one static block of particles per thread, f called from a plain loop (an
+// OpenMP pragma on the loop itself kept GCC from taking the vectorised path inside the
+// outlined function: measured scalar). Each particle's update is independent, so the result
+// does not depend on the thread count. Returns whether some call returned true.
+template <class RangeFunction>
+bool in_thread_blocks(std::int64_t n, RangeFunction f) {
     if (n < kMinParallelItems || omp_get_max_threads() == 1)
-        return kick_and_drift_range<Affine, Rotate, Check>(a, 0, n, E, step_map, h, half_dt,
-                                                           limit_sq);
-    int exceeded = 0;
-#pragma omp parallel reduction(| : exceeded)
+        return f(std::int64_t{0}, n);
+    int any = 0;
+#pragma omp parallel reduction(| : any)
     {
         const auto t = static_cast<std::int64_t>(omp_get_thread_num());
         const auto threads = static_cast<std::int64_t>(omp_get_num_threads());
-        const std::int64_t begin = n * t / threads, end = n * (t + 1) / threads;
-        exceeded |= kick_and_drift_range<Affine, Rotate, Check>(a, begin, end, E, step_map, h,
-                                                                half_dt, limit_sq)
-                        ? 1
-                        : 0;
+        any |= f(n * t / threads, n * (t + 1) / threads) ? 1 : 0;
     }
-    return exceeded != 0;
+    return any != 0;
 }
 
-template <bool Affine, bool Rotate>
-bool kick_and_drift_checked(bool check, const KickDriftArrays& a, std::int64_t n,
-                            const Matrix9& E, const Matrix9& step_map, const Matrix9& h,
-                            double half_dt, double limit_sq) {
-    return check ? kick_and_drift_loop<Affine, Rotate, true>(a, n, E, step_map, h, half_dt,
-                                                             limit_sq)
-                 : kick_and_drift_loop<Affine, Rotate, false>(a, n, E, step_map, h, half_dt,
-                                                              limit_sq);
+// Calls f with the two flags as compile-time constants (std::bool_constant), so that each
+// combination is its own loop without branches.
+template <class Function>
+decltype(auto) with_flags(bool affine, bool rotate, Function f) {
+    using T = std::true_type;
+    using F = std::false_type;
+    if (affine)
+        return rotate ? f(T{}, T{}) : f(T{}, F{});
+    return rotate ? f(F{}, T{}) : f(F{}, F{});
 }
 
+// The second half kick with the kinetic sum (never inlined, as above).
 template <bool Affine, bool Rotate>
-Mat3 kick_and_sum_loop(double* __restrict u, double* __restrict omega,
+[[gnu::noinline]] Mat3 kick_and_sum_loop(double* __restrict u, double* __restrict omega,
                        const double* __restrict force, const double* __restrict torque,
                        const double* __restrict mass, const double* __restrict inv_mass,
                        const double* __restrict inv_inertia, std::int64_t n, const Matrix9& E,
@@ -228,9 +199,9 @@ Mat3 kick_and_sum_loop(double* __restrict u, double* __restrict omega,
     return sum;
 }
 
-// The half kick alone (kick_particles), in the same form.
+// The half kick alone (kick_particles), in the same form (and never inlined, as above).
 template <bool Affine, bool Rotate>
-void kick_kernel(double* __restrict u, double* __restrict omega, const double* __restrict force,
+[[gnu::noinline]] void kick_kernel(double* __restrict u, double* __restrict omega, const double* __restrict force,
                  const double* __restrict torque, const double* __restrict inv_mass,
                  const double* __restrict inv_inertia, std::int64_t begin, std::int64_t end,
                  const Matrix9 E, const double half_dt) {
@@ -241,43 +212,24 @@ void kick_kernel(double* __restrict u, double* __restrict omega, const double* _
     }
 }
 
-template <bool Affine, bool Rotate>
-void kick_blocks(Particles& p, std::int64_t n, const Matrix9& E, double half_dt) {
+} // namespace
+
+void kick_particles(Particles& p, const Mat3& L, double dt, bool rotate) {
+    const double half_dt = 0.5 * dt;
+    const Matrix9 E(exp_upper_triangular(-L, 0.25 * dt));
     double* u = p.u.data()->data();
     double* omega = p.omega.data()->data();
     const double* force = p.force.data()->data();
     const double* torque = p.torque.data()->data();
-    if (n < kMinParallelItems || omp_get_max_threads() == 1) {
-        kick_kernel<Affine, Rotate>(u, omega, force, torque, p.inv_mass.data(),
-                                    p.inv_inertia.data(), 0, n, E, half_dt);
-        return;
-    }
-#pragma omp parallel
-    {
-        const auto t = static_cast<std::int64_t>(omp_get_thread_num());
-        const auto threads = static_cast<std::int64_t>(omp_get_num_threads());
-        kick_kernel<Affine, Rotate>(u, omega, force, torque, p.inv_mass.data(),
-                                    p.inv_inertia.data(), n * t / threads,
-                                    n * (t + 1) / threads, E, half_dt);
-    }
-}
-
-} // namespace
-
-void kick_particles(Particles& p, const Mat3& L, double dt, bool rotate) {
-    const auto n = static_cast<std::int64_t>(p.size());
-    const double half_dt = 0.5 * dt;
-    const Matrix9 E(exp_upper_triangular(-L, 0.25 * dt));
-    if (!L.isZero(0.0)) {
-        if (rotate)
-            kick_blocks<true, true>(p, n, E, half_dt);
-        else
-            kick_blocks<true, false>(p, n, E, half_dt);
-    } else if (rotate) {
-        kick_blocks<false, true>(p, n, E, half_dt);
-    } else {
-        kick_blocks<false, false>(p, n, E, half_dt);
-    }
+    with_flags(!L.isZero(0.0), rotate, [&](auto affine, auto rot) {
+        in_thread_blocks(static_cast<std::int64_t>(p.size()),
+                         [&](std::int64_t begin, std::int64_t end) {
+                             kick_kernel<affine(), rot()>(u, omega, force, torque,
+                                                          p.inv_mass.data(), p.inv_inertia.data(),
+                                                          begin, end, E, half_dt);
+                             return false;
+                         });
+    });
 }
 
 bool kick_and_drift(Particles& p, Cell& cell, const DriftPlan& plan, double dt, bool rotate,
@@ -285,28 +237,32 @@ bool kick_and_drift(Particles& p, Cell& cell, const DriftPlan& plan, double dt, 
     // The kick's matrices come from L, which the drift does not change.
     const Mat3& L = cell.velocity_gradient();
     const double half_dt = 0.5 * dt;
-    const bool affine = !L.isZero(0.0);
     const Matrix9 E(exp_upper_triangular(-L, 0.25 * dt));
     if (plan.moves_cell)
         cell.set_h(plan.h_new);
     const Matrix9 h(cell.h());
     const Matrix9 step_map(dt * plan.h_mid_inv);
     const bool check = !test.rebuild_now;
-    const KickDriftArrays a{p.u.data()->data(),      p.omega.data()->data(),
-                            p.s.data()->data(),      p.x.data()->data(),
-                            p.force.data()->data(),  p.torque.data()->data(),
-                            p.inv_mass.data(),       p.inv_inertia.data(),
-                            check ? test.s_at_build->data()->data() : nullptr};
-    const auto n = static_cast<std::int64_t>(p.size());
-    if (affine)
-        return rotate ? kick_and_drift_checked<true, true>(check, a, n, E, step_map, h, half_dt,
-                                                           test.limit_sq)
-                      : kick_and_drift_checked<true, false>(check, a, n, E, step_map, h, half_dt,
-                                                            test.limit_sq);
-    return rotate ? kick_and_drift_checked<false, true>(check, a, n, E, step_map, h, half_dt,
-                                                        test.limit_sq)
-                  : kick_and_drift_checked<false, false>(check, a, n, E, step_map, h, half_dt,
-                                                         test.limit_sq);
+    double* u = p.u.data()->data();
+    double* omega = p.omega.data()->data();
+    double* s = p.s.data()->data();
+    double* x = p.x.data()->data();
+    const double* force = p.force.data()->data();
+    const double* torque = p.torque.data()->data();
+    const double* s0 = check ? test.s_at_build->data()->data() : nullptr;
+    return with_flags(!L.isZero(0.0), rotate, [&](auto affine, auto rot) {
+        return in_thread_blocks(
+            static_cast<std::int64_t>(p.size()), [&](std::int64_t begin, std::int64_t end) {
+                return check ? kick_and_drift_kernel<affine(), rot(), true>(
+                                   u, omega, s, x, force, torque, p.inv_mass.data(),
+                                   p.inv_inertia.data(), s0, begin, end, E, step_map, h,
+                                   half_dt, test.limit_sq)
+                             : kick_and_drift_kernel<affine(), rot(), false>(
+                                   u, omega, s, x, force, torque, p.inv_mass.data(),
+                                   p.inv_inertia.data(), s0, begin, end, E, step_map, h,
+                                   half_dt, test.limit_sq);
+            });
+    });
 }
 
 Mat3 kick_particles_and_kinetic_sum(Particles& p, const Mat3& L, double dt, bool rotate,
@@ -322,26 +278,13 @@ Mat3 kick_particles_and_kinetic_sum(Particles& p, const Mat3& L, double dt, bool
         kick_particles(p, L, dt, rotate);
         return kinetic_stress_sum(p);
     }
-    const double half_dt = 0.5 * dt;
     const Matrix9 E(exp_upper_triangular(-L, 0.25 * dt));
-    double* u = p.u.data()->data();
-    double* omega = p.omega.data()->data();
-    const double* force = p.force.data()->data();
-    const double* torque = p.torque.data()->data();
-    const bool affine = !L.isZero(0.0);
-    if (affine)
-        return rotate ? kick_and_sum_loop<true, true>(u, omega, force, torque, p.mass.data(),
-                                                      p.inv_mass.data(), p.inv_inertia.data(),
-                                                      n, E, half_dt)
-                      : kick_and_sum_loop<true, false>(u, omega, force, torque, p.mass.data(),
-                                                       p.inv_mass.data(), p.inv_inertia.data(),
-                                                       n, E, half_dt);
-    return rotate ? kick_and_sum_loop<false, true>(u, omega, force, torque, p.mass.data(),
-                                                   p.inv_mass.data(), p.inv_inertia.data(), n,
-                                                   E, half_dt)
-                  : kick_and_sum_loop<false, false>(u, omega, force, torque, p.mass.data(),
-                                                    p.inv_mass.data(), p.inv_inertia.data(), n,
-                                                    E, half_dt);
+    return with_flags(!L.isZero(0.0), rotate, [&](auto affine, auto rot) {
+        return kick_and_sum_loop<affine(), rot()>(
+            p.u.data()->data(), p.omega.data()->data(), p.force.data()->data(),
+            p.torque.data()->data(), p.mass.data(), p.inv_mass.data(), p.inv_inertia.data(), n,
+            E, 0.5 * dt);
+    });
 }
 
 void update_real_positions(Particles& p, const Cell& cell) {

@@ -16,12 +16,14 @@ namespace flowarrest::sim {
 void kick_particles(Particles& p, const Mat3& L, double dt, bool rotate);
 
 // h <- exp(L dt) h; s += dt h_mid^-1 u with h_mid = exp(L dt/2) h; x <- h s.
-// Throws NumericalError naming the step when h becomes non-finite or inverted.
+// Throws NumericalError naming the step when h becomes non-finite or inverted. The step uses
+// kick_and_drift; this unfused form (Eigen's products) is its reference in the tests.
 void drift(Particles& p, Cell& cell, double dt, long step);
 
-// kick_particles then drift, in one pass over the particles (the same arithmetic per
-// particle, so the same bits), with the neighbour list's displacement test of the moved
-// particles folded in. plan: plan_drift of this cell (h after the drift, h_mid^-1); test:
+// kick_particles then drift, in one pass over the particles (the same operations per
+// particle as drift's Eigen products, in another order: equal to 1e-14, tests/sim/
+// integrator_test.cpp), with the neighbour list's displacement test of the moved particles
+// folded in (the same decision as NeighborList::needs_rebuild). plan: plan_drift of this cell (h after the drift, h_mid^-1); test:
 // NeighborList::displacement_test for plan.h_new. Returns whether some particle moved past
 // the list's limit (always false when test.rebuild_now, which the caller handles).
 struct DriftPlan {
@@ -34,8 +36,8 @@ bool kick_and_drift(Particles& p, Cell& cell, const DriftPlan& plan, double dt, 
 
 // The second half kick with the kinetic stress sum m u u^T of the kicked velocities
 // accumulated in the same pass when the loop runs on one thread (the sum in particle order
-// either way, so the same bits as kick_particles then kinetic_stress_sum). want_sum false:
-// kick only, returns zero.
+// either way: kick_particles then kinetic_stress_sum up to the evaluation order of m u u^T,
+// and the same bits for any thread count). want_sum false: kick only, returns zero.
 Mat3 kick_particles_and_kinetic_sum(Particles& p, const Mat3& L, double dt, bool rotate,
                                     bool want_sum);
 
