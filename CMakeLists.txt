@@ -15,6 +15,13 @@ set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
 
 option(FLOWARREST_WERROR "Treat warnings as errors (CI)" OFF)
 option(FLOWARREST_NATIVE "Optimise for the build machine (-march=native)" ON)
+# The widest vectors GCC may use (-mprefer-vector-width): empty = the target's choice (512 bits
+# on an AVX-512 machine). 256 trades 4-5% of one thread's speed for 4-7% on two threads
+# on the development machine (docs/performance.md, "Two threads on this machine").
+set(FLOWARREST_VECTOR_WIDTH "" CACHE STRING "Preferred vector width in bits (empty, 128, 256 or 512)")
+if(NOT FLOWARREST_VECTOR_WIDTH MATCHES "^(|128|256|512)$")
+    message(FATAL_ERROR "FLOWARREST_VECTOR_WIDTH must be empty, 128, 256 or 512 (got '${FLOWARREST_VECTOR_WIDTH}')")
+endif()
 # -DFLOWARREST_SANITIZE=address,undefined (any list -fsanitize= accepts): every target is
 # built and linked with it; UBSan reports are fatal so that a test fails on one.
 set(FLOWARREST_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined (empty: none)")
@@ -45,9 +52,19 @@ add_library(flowarrest_optimise INTERFACE)
 target_compile_options(flowarrest_optimise INTERFACE
     -ffp-contract=off -fno-math-errno
     $<$<CONFIG:Release>:-O3>
-    $<$<AND:$<CONFIG:Release>,$<BOOL:${FLOWARREST_NATIVE}>>:-march=native>)
+    $<$<AND:$<CONFIG:Release>,$<BOOL:${FLOWARREST_NATIVE}>>:-march=native>
+    $<$<BOOL:${FLOWARREST_VECTOR_WIDTH}>:-mprefer-vector-width=${FLOWARREST_VECTOR_WIDTH}>)
 
-configure_file(common/version.hpp.in ${CMAKE_BINARY_DIR}/generated/common/version.hpp @ONLY)
+set(flowarrest_version_args -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DINPUT=${PROJECT_SOURCE_DIR}/common/version.hpp.in
+    -DOUTPUT=${CMAKE_BINARY_DIR}/generated/common/version.hpp -DPROJECT_VERSION=${PROJECT_VERSION})
+execute_process(COMMAND ${CMAKE_COMMAND} ${flowarrest_version_args}
+                -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake)
+# Again at every build, so a commit after configuring is still the one recorded.
+add_custom_target(flowarrest_version ALL
+    COMMAND ${CMAKE_COMMAND} ${flowarrest_version_args} -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+    BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/common/version.hpp
+    COMMENT "Recording the git commit in version.hpp")
 
 add_subdirectory(sim)
 add_subdirectory(analysis)

@@ -23,3 +23,8 @@ target_link_libraries(simulate PRIVATE flowarrest_simulate_options OpenMP::OpenM
 add_executable(tabulate tabulate.cpp)
 target_link_libraries(tabulate PRIVATE flowarrest::analysis flowarrest_cli flowarrest_warnings
     flowarrest_optimise)
+
+# The version header names the commit; it is regenerated before these are compiled.
+add_dependencies(postprocess flowarrest_version)
+add_dependencies(simulate flowarrest_version)
+add_dependencies(tabulate flowarrest_version)

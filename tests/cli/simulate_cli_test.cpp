@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -42,6 +43,37 @@ const std::string kLegacyPk2 = "--control pk2 --cell-mass-factor 1 --volume-mass
                                "--volume-quench off --volume-damping 0 "
                                "--arrest-rate deviatoric --arrest-criterion first_crossing ";
 
+// (Not std::regex: GCC 12's <regex> warns under the sanitizers' -Werror build.)
+bool is_version_with_commit(const std::string& text) {
+    std::size_t k = 0;
+    const auto digits = [&] {
+        const std::size_t start = k;
+        while (k < text.size() && std::isdigit(static_cast<unsigned char>(text[k])))
+            ++k;
+        return k > start;
+    };
+    const auto literal = [&](const std::string& word) {
+        if (text.compare(k, word.size(), word) != 0)
+            return false;
+        k += word.size();
+        return true;
+    };
+    if (!(digits() && literal(".") && digits() && literal(".") && digits() && literal("+")))
+        return false;
+    if (!literal("unknown")) {
+        if (!literal("g"))
+            return false;
+        const std::size_t start = k;
+        while (k < text.size() && std::isxdigit(static_cast<unsigned char>(text[k])) &&
+               !std::isupper(static_cast<unsigned char>(text[k])))
+            ++k;
+        if (k - start < 12)
+            return false;
+        literal(".dirty");
+    }
+    return text.substr(k) == "\n";
+}
+
 } // namespace
 
 TEST_F(SimulateCli, HelpListsEveryOptionWithItsDefault) {
@@ -53,6 +85,10 @@ TEST_F(SimulateCli, HelpListsEveryOptionWithItsDefault) {
     const Result v = run("--version");
     EXPECT_EQ(v.code, 0);
     EXPECT_EQ(v.out.rfind("simulate (flowarrest) ", 0), 0u);
+    // The release and the commit built, so that two builds' records can be told apart:
+    // "<major>.<minor>.<patch>+g<12 or more hex digits>[.dirty]" or "+unknown".
+    EXPECT_TRUE(is_version_with_commit(v.out.substr(std::string("simulate (flowarrest) ").size())))
+        << v.out;
 }
 
 TEST_F(SimulateCli, BadInputGivesOneLineExitTwoAndNoFile) {
