@@ -13,3 +13,7 @@ target_link_libraries(quench_bias PRIVATE flowarrest::sim OpenMP::OpenMP_CXX flo
 add_executable(shear_rheology shear_rheology.cpp)
 target_link_libraries(shear_rheology PRIVATE flowarrest::sim OpenMP::OpenMP_CXX flowarrest_warnings
     flowarrest_optimise)
+
+add_executable(region_probe region_probe.cpp)
+target_link_libraries(region_probe PRIVATE flowarrest::sim OpenMP::OpenMP_CXX flowarrest_warnings
+    flowarrest_optimise)

@@ -159,7 +159,8 @@ void Simulation::step() {
     }
     driver_->half_kick(cell_, needs_stress ? stress_cache_ : zero, dt);
     // Half kick, drift and the list's displacement test in one pass (docs/performance.md,
-    // "Fused passes"); the same decision and bits as kick_particles, drift, needs_rebuild.
+    // "Fused passes"); kick_particles then drift to 1e-14, the same rebuild decision as
+    // needs_rebuild (tests/sim/integrator_test.cpp).
     const DriftPlan plan = plan_drift(cell_, dt, step_ + 1);
     const NeighborList::DisplacementTest test =
         neighbors_.displacement_test(particles_.size(), plan.h_new);
