@@ -35,6 +35,7 @@ std::vector<std::string> CampaignSettings::validate() const {
     check(bracket_seeds >= 1 && design_seeds >= 2 && seeds_per_step >= 1,
           "seeds per ratio must be >= 1 (design >= 2)");
     check(bracket_width > 0, "bracket_width must be > 0");
+    check(bisect_width > 0, "bisect_width must be > 0");
     check(!design.empty() &&
               std::all_of(design.begin(), design.end(), [](double f) { return f > 0 && f <= 1; }),
           "design fractions must be in (0, 1]");
@@ -388,9 +389,12 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
             ")";
         return step;
     }
-    // The runs at b, all or mostly censored: where the divergence shows. Extended when the fit
-    // cannot say where mu_c is, or when it puts b below mu_c and its law (the power law's mean
-    // at b, the top point's spread and offset of measured mu from ratio) gives them the chance.
+    // The runs at b, all or mostly censored: where the divergence shows. Extended once (while
+    // at the first t_max) when the fit cannot say where mu_c is, or when it puts b below mu_c
+    // and its law (the power law's mean at b, the top point's spread and offset of measured mu
+    // from ratio) gives them the chance. Once extended without arresting, b is not extended
+    // again: (a, b) is bisected at the horizon reached, so the bracket narrows where the
+    // extension said the boundary is.
     const Group* upper = find_group(groups, b);
     if (upper && !fitted.empty()) {
         const FittedPoint& top = fitted.back();
@@ -403,7 +407,10 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
                 step.fit.t0 + step.fit.A * std::pow(step.fit.mu_c - mu_b, -step.fit.alpha);
             m_b = std::log(mean_b) - 0.5 * top.law.s * top.law.s;
         }
-        if (!fitted_mu_c || below)
+        bool b_extended = false;
+        for (const CampaignRun* r : upper->runs)
+            b_extended = b_extended || r->t_max > s.t_max * (1 + 1e-12);
+        if ((!fitted_mu_c || below) && !b_extended)
             for (const CampaignRun* r : upper->runs) {
                 const double until = std::min(s.extend_factor * r->t_max, s.max_t_max);
                 if (r->arrested || until <= r->t_max)
@@ -417,6 +424,14 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
                 "extending the " + std::to_string(step.requests.size()) +
                 " censored runs at b = " + fmt(b) + " to " + fmt(step.requests.front().t_max) +
                 (fitted_mu_c ? ": the fit puts b below mu_c" : ": the fit does not determine mu_c");
+            return step;
+        }
+        if ((!fitted_mu_c || below) && b_extended && b - a > s.bisect_width) {
+            request_new(step.requests, groups, 0.5 * (a + b), s.bracket_seeds, horizon);
+            step.reason = "b = " + fmt(b) + " did not arrest by " + fmt(horizon) +
+                          (fitted_mu_c ? " though the fit puts it below mu_c"
+                                       : " and the fit does not determine mu_c") +
+                          ": bisecting [" + fmt(a) + ", " + fmt(b) + "] at that horizon";
             return step;
         }
     }

@@ -11,9 +11,10 @@
 //     seeds where they shrink the interval of mu_c most (each point's mean moved by its error,
 //     refitted: the shift of mu_c squared, times the share of variance new seeds remove), or
 //     extend censored runs the log-normal says will probably arrest soon -- those of the fitted
-//     ratios, and those at b when the fit is undetermined or predicts b below mu_c (the
-//     divergence shows past a, where runs are censored) -- until the interval's half-width is
-//     below the target or the budget is spent. New runs get the campaign's horizon: the
+//     ratios, and those at b, once, when the fit is undetermined or predicts b below mu_c (the
+//     divergence shows past a, where runs are censored); when that extension found no arrest,
+//     bisect (a, b) at the horizon reached instead of extending again -- until the interval's
+//     half-width is below the target or the budget is spent. New runs get the campaign's horizon: the
 //     longest t_max any run has reached (at least t_max), so a re-bracketing after extensions
 //     compares like with like.
 #include "analysis/divergence_fit.hpp"
@@ -38,6 +39,11 @@ struct CampaignSettings {
     double ratio_lo = 0.05, ratio_hi = 0.6; // the first bracket
     int bracket_seeds = 4;
     double bracket_width = 0.02;
+    // After b's runs were extended and still did not arrest, (a, b) is bisected at the horizon
+    // reached while it is wider than this (b is not extended a second time: on the real scene
+    // at mu_s = 0.065 three extensions of b cost 30% of a campaign and found nothing,
+    // docs/campaign.md).
+    double bisect_width = 0.005;
     std::vector<double> design = {0.4, 0.65, 0.8, 0.9, 0.96, 1.0}; // fractions of a
     int design_seeds = 8;
     int seeds_per_step = 4;

@@ -119,6 +119,9 @@ void add_options(PostprocessOptions& o) {
         "bracket-seeds", po::value<int>()->default_value(d.bracket_seeds), "seeds per bracket ratio")(
         "bracket-width", po::value<double>()->default_value(d.bracket_width),
         "bisect until the bracket is this narrow")(
+        "bisect-width", po::value<double>()->default_value(d.bisect_width),
+        "after an extension of b found no arrest, bisect (a, b) at the horizon reached while "
+        "wider than this")(
         "design-seeds", po::value<int>()->default_value(d.design_seeds), "seeds per fit ratio")(
         "seeds-per-step", po::value<int>()->default_value(d.seeds_per_step),
         "seeds added per refinement")(
@@ -144,6 +147,7 @@ postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::
     s.ratio_hi = vm["ratio-hi"].as<double>();
     s.bracket_seeds = vm["bracket-seeds"].as<int>();
     s.bracket_width = vm["bracket-width"].as<double>();
+    s.bisect_width = vm["bisect-width"].as<double>();
     s.design_seeds = vm["design-seeds"].as<int>();
     s.seeds_per_step = vm["seeds-per-step"].as<int>();
     s.target_half_width = vm["target-half-width"].as<double>();

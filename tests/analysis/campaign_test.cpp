@@ -33,10 +33,12 @@ struct Outcome {
     CampaignStep last;
     long runs = 0, rounds = 0;
     double run_time = 0; // summed simulated time, the cost
+    int most_extensions = 0; // the most times one run was extended
 };
 
 Outcome run_campaign(const SyntheticLaw& law, std::uint64_t world, const CampaignSettings& s) {
     std::map<std::pair<long long, std::uint64_t>, CampaignRun> runs;
+    std::map<std::pair<long long, std::uint64_t>, int> extensions;
     Outcome out;
     for (int round = 0; round < 500; ++round) {
         std::vector<CampaignRun> list;
@@ -46,6 +48,7 @@ Outcome run_campaign(const SyntheticLaw& law, std::uint64_t world, const Campaig
         if (out.last.phase == CampaignPhase::done)
             break;
         EXPECT_FALSE(out.last.requests.empty()) << out.last.reason;
+        if (std::getenv("FLOWARREST_CAMPAIGN_TRACE")) std::printf("  %s\n", out.last.reason.c_str());
         EXPECT_FALSE(out.last.reason.empty());
         for (const RunRequest& q : out.last.requests) {
             const auto key = std::make_pair(std::llround(q.ratio * 1e9), q.seed);
@@ -54,6 +57,7 @@ Outcome run_campaign(const SyntheticLaw& law, std::uint64_t world, const Campaig
             if (q.extend) {
                 EXPECT_TRUE(runs.count(key)) << "extension of a run that does not exist";
                 out.run_time += r.t - runs[key].t;
+                out.most_extensions = std::max(out.most_extensions, ++extensions[key]);
             } else {
                 EXPECT_FALSE(runs.count(key)) << "a seed proposed twice at ratio " << q.ratio;
                 out.run_time += r.t;
@@ -96,7 +100,8 @@ TEST(Campaign, InvalidSettingsAreNamed) {
     CampaignSettings s;
     s.ratio_hi = s.ratio_lo;
     s.confidence = 1.5;
-    EXPECT_EQ(s.validate().size(), 2u);
+    s.bisect_width = 0;
+    EXPECT_EQ(s.validate().size(), 3u);
 }
 
 // Runs at one ratio: `count` seeds from `first`, arrested at t (slightly spread) or censored
@@ -148,18 +153,71 @@ TEST(Campaign, AnUndeterminedFitExtendsTheCensoredRunsAboveTheBracket) {
     }
 }
 
-TEST(Campaign, ExtensionsStopAtTheirLimitAndNewRunsReachTheLongestTimeReached) {
-    // Censored at 6e4: extended to the limit 1e5, not 1.8e5.
-    CampaignStep step = plan_campaign_step(flat_campaign(6e4), flat_settings());
+TEST(Campaign, ExtensionsStopAtTheirLimit) {
+    // Censored at 2e4 with the limit at 3e4: extended to 3e4, not 6e4.
+    CampaignSettings s = flat_settings();
+    s.max_t_max = 3e4;
+    const CampaignStep step = plan_campaign_step(flat_campaign(2e4), s);
     ASSERT_EQ(step.requests.size(), 4u) << step.reason;
-    EXPECT_TRUE(step.requests.front().extend);
-    EXPECT_EQ(step.requests.front().t_max, 1e5);
-    // Censored at the limit: new seeds instead, with the campaign's horizon as their t_max.
-    step = plan_campaign_step(flat_campaign(1e5), flat_settings());
+    for (const RunRequest& q : step.requests) {
+        EXPECT_TRUE(q.extend);
+        EXPECT_EQ(q.t_max, 3e4);
+    }
+}
+
+TEST(Campaign, AnExtendedBThatDidNotArrestIsBisectedNotExtendedAgain) {
+    // b = 0.369 was extended to 6e4 and none arrested: instead of a second extension (on the
+    // real scene three of them cost 30% of a campaign, docs/campaign.md), bracket_seeds new
+    // runs at the midpoint of (a, b), at the horizon the extension reached.
+    const CampaignSettings s = flat_settings();
+    const CampaignStep step = plan_campaign_step(flat_campaign(6e4), s);
+    EXPECT_EQ(step.phase, CampaignPhase::refine) << step.reason;
+    ASSERT_EQ(step.requests.size(), static_cast<std::size_t>(s.bracket_seeds)) << step.reason;
+    for (const RunRequest& q : step.requests) {
+        EXPECT_FALSE(q.extend) << step.reason;
+        EXPECT_DOUBLE_EQ(q.ratio, 0.5 * (0.35 + 0.369));
+        EXPECT_EQ(q.t_max, 6e4) << step.reason;
+    }
+    EXPECT_NE(step.reason.find("bisecting"), std::string::npos) << step.reason;
+}
+
+// A sharp transition like the real scene's at mu_s = 0.065 (docs/campaign.md: 8 of 8 arrest
+// at 0.24 by 2e4, none at 0.25): arrest times short up to just below mu_c. Over 20 worlds no
+// run is extended more than twice (once at b, once more if it then became a fit ratio's
+// censored run) and the campaign ends with an interval.
+TEST(Campaign, OnASharpTransitionNoRunIsExtendedAgainAndAgain) {
+    SyntheticLaw law;
+    law.mu_c = 0.25;
+    law.A = 20;
+    const CampaignSettings s;
+    int most = 0, fitted = 0, covered = 0;
+    double time = 0, runs = 0;
+    for (std::uint64_t w = 0; w < 20; ++w) {
+        const Outcome o = run_campaign(law, 3000 + w, s);
+        most = std::max(most, o.most_extensions);
+        fitted += o.last.half_width >= 0;
+        covered += o.last.half_width >= 0 && o.last.low <= law.mu_c && law.mu_c <= o.last.high;
+        time += o.run_time;
+        runs += o.runs;
+    }
+    std::printf("sharp law: at most %d extensions of a run, %d of 20 fitted, %d covered, "
+                "%.1f runs and cost %.3g per campaign\n",
+                most, fitted, covered, runs / 20, time / 20);
+    EXPECT_LE(most, 2);
+    EXPECT_GE(fitted, 18);
+}
+
+TEST(Campaign, ABracketNarrowerThanTheBisectionWidthAddsSeedsAtTheHorizon) {
+    // The same, with the bracket already narrower than bisect_width: new seeds at the top fit
+    // ratios, with the campaign's horizon (the longest t_max reached) as their t_max.
+    CampaignSettings s = flat_settings();
+    s.bisect_width = 0.02;
+    const CampaignStep step = plan_campaign_step(flat_campaign(6e4), s);
     ASSERT_FALSE(step.requests.empty()) << step.reason;
     for (const RunRequest& q : step.requests) {
         EXPECT_FALSE(q.extend) << step.reason;
-        EXPECT_EQ(q.t_max, 1e5) << step.reason;
+        EXPECT_LE(q.ratio, 0.35) << step.reason;
+        EXPECT_EQ(q.t_max, 6e4) << step.reason;
     }
 }
 
