@@ -45,7 +45,10 @@ struct CampaignSettings {
     // docs/campaign.md).
     double bisect_width = 0.005;
     std::vector<double> design = {0.4, 0.65, 0.8, 0.9, 0.96, 1.0}; // fractions of a
-    int design_seeds = 8;
+    // 4, not 8: on the synthetic law of the tests the same coverage (188 of 200 against 189)
+    // at 67 runs per campaign against 92 and a median cost of 0.15 of the grid's against 0.23
+    // (docs/campaign.md, session 13); the refine phase adds seeds where they pay.
+    int design_seeds = 4;
     int seeds_per_step = 4;
     double target_half_width = 0.03;
     double confidence = 0.95;

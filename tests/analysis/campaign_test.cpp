@@ -29,6 +29,21 @@ struct SyntheticLaw {
     }
 };
 
+// Settings a measurement may vary without a rebuild (docs/campaign.md):
+// FLOWARREST_CAMPAIGN_DESIGN_SEEDS, FLOWARREST_CAMPAIGN_SEEDS_PER_STEP, and
+// FLOWARREST_CAMPAIGN_INTERVAL=wald for the z se interval instead of the profile.
+CampaignSettings settings_from_env() {
+    CampaignSettings s;
+    if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_DESIGN_SEEDS"))
+        s.design_seeds = std::atoi(v);
+    if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_SEEDS_PER_STEP"))
+        s.seeds_per_step = std::atoi(v);
+    const char* interval = std::getenv("FLOWARREST_CAMPAIGN_INTERVAL");
+    s.profile_interval = !(interval && std::string(interval) == "wald");
+    EXPECT_TRUE(s.validate().empty());
+    return s;
+}
+
 struct Outcome {
     CampaignStep last;
     long runs = 0, rounds = 0;
@@ -48,7 +63,8 @@ Outcome run_campaign(const SyntheticLaw& law, std::uint64_t world, const Campaig
         if (out.last.phase == CampaignPhase::done)
             break;
         EXPECT_FALSE(out.last.requests.empty()) << out.last.reason;
-        if (std::getenv("FLOWARREST_CAMPAIGN_TRACE")) std::printf("  %s\n", out.last.reason.c_str());
+        if (std::getenv("FLOWARREST_CAMPAIGN_TRACE")) // each round's reason, for a reader
+            std::printf("  %s\n", out.last.reason.c_str());
         EXPECT_FALSE(out.last.reason.empty());
         for (const RunRequest& q : out.last.requests) {
             const auto key = std::make_pair(std::llround(q.ratio * 1e9), q.seed);
@@ -189,7 +205,7 @@ TEST(Campaign, OnASharpTransitionNoRunIsExtendedAgainAndAgain) {
     SyntheticLaw law;
     law.mu_c = 0.25;
     law.A = 20;
-    const CampaignSettings s;
+    const CampaignSettings s = settings_from_env();
     int most = 0, fitted = 0, covered = 0;
     double time = 0, runs = 0;
     for (std::uint64_t w = 0; w < 20; ++w) {
@@ -198,7 +214,7 @@ TEST(Campaign, OnASharpTransitionNoRunIsExtendedAgainAndAgain) {
         fitted += o.last.half_width >= 0;
         covered += o.last.half_width >= 0 && o.last.low <= law.mu_c && law.mu_c <= o.last.high;
         time += o.run_time;
-        runs += o.runs;
+        runs += static_cast<double>(o.runs);
     }
     std::printf("sharp law: at most %d extensions of a run, %d of 20 fitted, %d covered, "
                 "%.1f runs and cost %.3g per campaign\n",
@@ -233,6 +249,7 @@ TEST(Campaign, ABracketThatMovesUpKeepsItsDesignRatios) {
     add_runs(runs, 0.33, 4, true, 3e4, 6e4);
     add_runs(runs, 0.35, 4, false, 0, 2e4);
     CampaignSettings s;
+    s.design_seeds = 8;
     const CampaignStep step = plan_campaign_step(runs, s);
     EXPECT_EQ(step.phase, CampaignPhase::design) << step.reason;
     EXPECT_EQ(step.bracket_lo, 0.33);
@@ -254,9 +271,7 @@ TEST(Campaign, IntervalCoversTheTruthAtItsNominalLevel) {
     const char* env = std::getenv("FLOWARREST_CAMPAIGN_REPEATS");
     const int repeats = env ? std::atoi(env) : 100;
     const SyntheticLaw law;
-    CampaignSettings s;
-    const char* interval = std::getenv("FLOWARREST_CAMPAIGN_INTERVAL");
-    s.profile_interval = !(interval && std::string(interval) == "wald");
+    const CampaignSettings s = settings_from_env();
     int covered = 0, fitted = 0;
     long runs = 0;
     for (int w = 0; w < repeats; ++w) {
@@ -281,9 +296,7 @@ namespace {
 // median over 10 worlds (the goal is a fifth of the grid's cost on the real scene).
 TEST(Campaign, CostsLessThanTheGridOnTheSyntheticLaw) {
     const SyntheticLaw law;
-    CampaignSettings s;
-    const char* interval = std::getenv("FLOWARREST_CAMPAIGN_INTERVAL"); // both use it
-    s.profile_interval = !(interval && std::string(interval) == "wald");
+    const CampaignSettings s = settings_from_env(); // the grid's estimate uses its interval
     const std::vector<double> grid = {0.10, 0.15, 0.20, 0.25, 0.28, 0.30,
                                       0.32, 0.34, 0.36, 0.38, 0.40};
     std::vector<double> ratios;
