@@ -13,6 +13,9 @@
 set -euo pipefail
 dir=$1 bin=$2 scene=$3 n=$4 mu_s=$5 p_a=$6 jobs=$7 sim_options=$8 campaign_options=$9
 executor=${FLOWARREST_CAMPAIGN_EXECUTOR:-local}
+# Records of earlier runs of this scene and options that answer requests instead of runs
+# (':'-separated files; repro/pool.sh, "Replays" in docs/campaign.md).
+pool=${FLOWARREST_CAMPAIGN_POOL:-}
 case "$executor" in local | slurm) ;; *)
     echo "campaign.sh: FLOWARREST_CAMPAIGN_EXECUTOR must be local or slurm (got '$executor')" >&2
     exit 2
@@ -51,10 +54,18 @@ while :; do
     awk -v p="$p_a" 'NR > 2 { printf "%.10g %s %s %s\n", $1 * p, $2, $3, $4 }' "$dir/plan.tsv" |
         while read -r tau seed t_max extend; do
             base="$dir/runs/$tau/$seed"
+            run="bash $root/repro/run_one.sh $base.tsv $stamp $scene $bin -- --scene $scene --n $n --mu-s $mu_s --p $p_a --tau $tau --seed $seed --t-max $t_max $sim_options"
             if [ "$extend" = 1 ]; then
-                echo "bash $root/repro/run_one.sh $base.tsv $stamp $scene $bin --extend $t_max"
+                run_extension="bash $root/repro/run_one.sh $base.tsv $stamp $scene $bin --extend $t_max"
+                # A pooled run has no run file to continue: the run from the start is the same run.
+                [ -z "$pool" ] || run_extension="if [ -e $base.h5 ]; then $run_extension; else rm -f $base.tsv; $run; fi"
+                run=$run_extension
+            fi
+            if [ -n "$pool" ]; then
+                # Taken from the pool when a record there answers it (exit 0), run when none does (1).
+                echo "bash $root/repro/pool.sh '$pool' $base.tsv $n $mu_s $tau $seed $t_max && echo $tau $seed $t_max >> $dir/pooled.txt || { [ \$? -eq 1 ] && { $run; }; }"
             else
-                echo "bash $root/repro/run_one.sh $base.tsv $stamp $scene $bin -- --scene $scene --n $n --mu-s $mu_s --p $p_a --tau $tau --seed $seed --t-max $t_max $sim_options"
+                echo "$run"
             fi
         done > "$dir/round.sh"
     before=$(find "$dir/runs" -name '[0-9]*.tsv' ! -name '*.series.tsv' -newer "$dir/plan.tsv" | wc -l)

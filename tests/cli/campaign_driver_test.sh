@@ -37,6 +37,7 @@ echo stamp > "$e/parameters"
 bash "$root/repro/run_one.sh" "$e/1.tsv" "$e/parameters" "$root/data/scenes/small.ini" "$bin" -- \
     --scene "$root/data/scenes/small.ini" --n 100 --tau 6e-5 --t-max 50 || fail "the short run failed"
 [ "$(cut -f6,8 "$e/1.tsv")" = "0	50" ] || fail "expected a censored record at t_max 50: $(cat "$e/1.tsv")"
+cp "$e/1.tsv" "$e/at50.tsv"
 bash "$root/repro/run_one.sh" "$e/1.tsv" "$e/parameters" "$root/data/scenes/small.ini" "$bin" --extend 100 ||
     fail "the extension failed"
 [ "$(cut -f8 "$e/1.tsv")" = "100" ] || fail "the extended record's t_max is not 100: $(cat "$e/1.tsv")"
@@ -44,4 +45,21 @@ touch -d '1 hour ago' "$e/1.h5"
 bash "$root/repro/run_one.sh" "$e/1.tsv" "$e/parameters" "$root/data/scenes/small.ini" "$bin" --extend 100 ||
     fail "the repeated extension failed"
 [ "$(stat -c %Y "$e/1.h5")" -lt "$(date -d '30 minutes ago' +%s)" ] || fail "a done extension ran again"
+# The pool (repro/pool.sh): the record to 100 answers a request to 50 with the record a run to 50
+# wrote (censored at 50, the same steps), and no record answers a request past what it reached.
+{ "$bin/simulate" --record-columns; cat "$e/1.tsv"; } > "$e/pool.tsv"
+bash "$root/repro/pool.sh" "$e/pool.tsv" "$e/p50.tsv" 100 1 6e-5 1 50 || fail "the pool did not answer t_max 50"
+[ "$(cut -f1-8,12 "$e/p50.tsv")" = "$(cut -f1-8,12 "$e/at50.tsv")" ] ||
+    fail "the pooled record to 50 is not the run's: $(cat "$e/p50.tsv") against $(cat "$e/at50.tsv")"
+rc=0
+bash "$root/repro/pool.sh" "$e/pool.tsv" "$e/p200.tsv" 100 1 6e-5 1 200 || rc=$?
+[ "$rc" -eq 1 ] && [ ! -e "$e/p200.tsv" ] || fail "the pool answered a request past its record (exit $rc)"
+# A replay of the campaign from its own records: the same records, and not one run made.
+FLOWARREST_CAMPAIGN_POOL="$dir/c/runs.tsv" bash "$root/repro/campaign.sh" "$dir/r" "$bin" \
+    "$root/data/scenes/small.ini" 100 1 1e-4 2 "--gamma-dot-min 5e-7" "$options" 2> "$dir/err4" ||
+    { cat "$dir/err4"; fail "the replay exited nonzero"; }
+[ "$(find "$dir/r/runs" -name '*.h5' | wc -l)" -eq 0 ] || fail "the replay ran a simulation"
+[ "$(awk 'NR > 1' "$dir/r/runs.tsv" | cut -f1-8 | sort)" = "$(awk 'NR > 1' "$dir/c/runs.tsv" | cut -f1-8 | sort)" ] ||
+    fail "the replay's records differ from the campaign's"
+[ "$(wc -l < "$dir/r/pooled.txt")" -ge "$runs" ] || fail "pooled.txt does not list the $runs runs"
 echo "CampaignDriver: passed ($rounds rounds, $runs runs)"
