@@ -35,6 +35,7 @@ std::vector<std::string> CampaignSettings::validate() const {
     check(bracket_seeds >= 1 && design_seeds >= 2 && seeds_per_step >= 1,
           "seeds per ratio must be >= 1 (design >= 2)");
     check(bracket_width > 0, "bracket_width must be > 0");
+    check(first_seed >= 1, "first_seed must be >= 1");
     check(bisect_width > 0, "bisect_width must be > 0");
     check(!design.empty() &&
               std::all_of(design.begin(), design.end(), [](double f) { return f > 0 && f <= 1; }),
@@ -92,11 +93,12 @@ const Group* find_group(const std::vector<Group>& groups, double ratio) {
     return nullptr;
 }
 
-// `count` new seeds at `ratio`, after the largest seed used there.
+// `count` new seeds at `ratio`, after the largest seed used there (from `first_seed` at a
+// new ratio).
 void request_new(std::vector<RunRequest>& out, const std::vector<Group>& groups, double ratio,
-                 int count, double t_max) {
+                 int count, double t_max, std::uint64_t first_seed) {
     const Group* g = find_group(groups, ratio);
-    const std::uint64_t first = g ? g->max_seed + 1 : 1;
+    const std::uint64_t first = g ? std::max(g->max_seed + 1, first_seed) : first_seed;
     for (int k = 0; k < count; ++k)
         out.push_back(RunRequest{ratio, first + static_cast<std::uint64_t>(k), t_max, false});
 }
@@ -283,9 +285,9 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
     const Group* hi = find_group(groups, s.ratio_hi);
     if (!budget_spent && (!lo || !hi)) {
         if (!lo)
-            request_new(step.requests, groups, s.ratio_lo, s.bracket_seeds, horizon);
+            request_new(step.requests, groups, s.ratio_lo, s.bracket_seeds, horizon, s.first_seed);
         if (!hi)
-            request_new(step.requests, groups, s.ratio_hi, s.bracket_seeds, horizon);
+            request_new(step.requests, groups, s.ratio_hi, s.bracket_seeds, horizon, s.first_seed);
         step.reason = "the first bracket: " + fmt(s.ratio_lo) + " and " + fmt(s.ratio_hi);
         return step;
     }
@@ -309,19 +311,19 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
     step.bracket_hi = b;
     if (!budget_spent) {
         if (a < 0) {
-            request_new(step.requests, groups, groups.front().ratio / 2, s.bracket_seeds, horizon);
+            request_new(step.requests, groups, groups.front().ratio / 2, s.bracket_seeds, horizon, s.first_seed);
             step.reason =
                 "no arrests at the lowest ratio " + fmt(groups.front().ratio) + ": halving it";
             return step;
         }
         if (b < 0) {
-            request_new(step.requests, groups, groups.back().ratio * 1.5, s.bracket_seeds, horizon);
+            request_new(step.requests, groups, groups.back().ratio * 1.5, s.bracket_seeds, horizon, s.first_seed);
             step.reason = "most runs arrested at the highest ratio " + fmt(groups.back().ratio) +
                           ": raising it by half";
             return step;
         }
         if (b - a > s.bracket_width) {
-            request_new(step.requests, groups, 0.5 * (a + b), s.bracket_seeds, horizon);
+            request_new(step.requests, groups, 0.5 * (a + b), s.bracket_seeds, horizon, s.first_seed);
             step.reason = "bisecting the bracket [" + fmt(a) + ", " + fmt(b) + "]";
             return step;
         }
@@ -339,7 +341,7 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
             const Group* g = find_group(groups, ratio);
             const int have = g ? static_cast<int>(g->runs.size()) : 0;
             if (have < s.design_seeds)
-                request_new(step.requests, groups, ratio, s.design_seeds - have, horizon);
+                request_new(step.requests, groups, ratio, s.design_seeds - have, horizon, s.first_seed);
         }
         if (!step.requests.empty()) {
             step.reason = "bracket [" + fmt(a) + ", " + fmt(b) + "]: the fit ratios below it";
@@ -427,7 +429,7 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
             return step;
         }
         if ((!fitted_mu_c || below) && b_extended && b - a > s.bisect_width) {
-            request_new(step.requests, groups, 0.5 * (a + b), s.bracket_seeds, horizon);
+            request_new(step.requests, groups, 0.5 * (a + b), s.bracket_seeds, horizon, s.first_seed);
             step.reason = "b = " + fmt(b) + " did not arrest by " + fmt(horizon) +
                           (fitted_mu_c ? " though the fit puts it below mu_c"
                                        : " and the fit does not determine mu_c") +
@@ -439,9 +441,9 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
         // No usable fit yet: more seeds nearest mu_c, where the divergence shows.
         const std::size_t n = step.points.size();
         for (std::size_t k = n >= 2 ? n - 2 : 0; k < n; ++k)
-            request_new(step.requests, groups, step.points[k].ratio, s.seeds_per_step, horizon);
+            request_new(step.requests, groups, step.points[k].ratio, s.seeds_per_step, horizon, s.first_seed);
         if (step.requests.empty())
-            request_new(step.requests, groups, a, s.seeds_per_step, horizon);
+            request_new(step.requests, groups, a, s.seeds_per_step, horizon, s.first_seed);
         step.reason = "the fit does not determine mu_c yet (" + std::to_string(n) +
                       " points): more seeds at the top ratios";
         return step;
@@ -469,7 +471,7 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
             best = k;
         }
     }
-    request_new(step.requests, groups, step.points[best].ratio, s.seeds_per_step, horizon);
+    request_new(step.requests, groups, step.points[best].ratio, s.seeds_per_step, horizon, s.first_seed);
     step.reason = "mu_c = " + fmt(step.fit.mu_c) + " [" + fmt(step.low) + ", " + fmt(step.high) +
                   "]: " + std::to_string(s.seeds_per_step) + " seeds at ratio " +
                   fmt(step.points[best].ratio) + ", where they shrink the interval most";

@@ -50,6 +50,9 @@ struct CampaignSettings {
     // (docs/campaign.md, session 13); the refine phase adds seeds where they pay.
     int design_seeds = 4;
     int seeds_per_step = 4;
+    // The seed of the first run at a new ratio (later ones continue after the largest used
+    // there): campaigns with first seeds far apart are independent replicates of each other.
+    std::uint64_t first_seed = 1;
     double target_half_width = 0.03;
     double confidence = 0.95;
     // The interval of mu_c: z se, with se inflated by sqrt(chi^2/dof) when that exceeds 1

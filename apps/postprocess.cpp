@@ -125,6 +125,9 @@ void add_options(PostprocessOptions& o) {
         "design-seeds", po::value<int>()->default_value(d.design_seeds), "seeds per fit ratio")(
         "seeds-per-step", po::value<int>()->default_value(d.seeds_per_step),
         "seeds added per refinement")(
+        "first-seed", po::value<std::uint64_t>()->default_value(d.first_seed),
+        "seed of the first run at a new ratio (campaigns with first seeds far apart are "
+        "independent replicates)")(
         "target-half-width", po::value<double>()->default_value(d.target_half_width),
         "stop when mu_c's interval is this narrow")(
         "max-runs", po::value<long>()->default_value(d.max_runs), "budget in runs")(
@@ -150,6 +153,7 @@ postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::
     s.bisect_width = vm["bisect-width"].as<double>();
     s.design_seeds = vm["design-seeds"].as<int>();
     s.seeds_per_step = vm["seeds-per-step"].as<int>();
+    s.first_seed = vm["first-seed"].as<std::uint64_t>();
     s.target_half_width = vm["target-half-width"].as<double>();
     s.max_runs = vm["max-runs"].as<long>();
     s.t_max = vm["run-t-max"].as<double>();

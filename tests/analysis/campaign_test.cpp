@@ -117,7 +117,8 @@ TEST(Campaign, InvalidSettingsAreNamed) {
     s.ratio_hi = s.ratio_lo;
     s.confidence = 1.5;
     s.bisect_width = 0;
-    EXPECT_EQ(s.validate().size(), 3u);
+    s.first_seed = 0;
+    EXPECT_EQ(s.validate().size(), 4u);
 }
 
 // Runs at one ratio: `count` seeds from `first`, arrested at t (slightly spread) or censored
@@ -128,6 +129,27 @@ void add_runs(std::vector<CampaignRun>& runs, double ratio, int count, bool arre
         const double tk = arrested ? t * (1 + 0.01 * k) : t_max;
         runs.push_back({ratio, first + static_cast<std::uint64_t>(k), arrested, tk, t_max, ratio});
     }
+}
+
+// A replicate campaign (first_seed 101) starts its ratios at seed 101 and, at a ratio the
+// records already hold with lower seeds, continues after them: no (ratio, seed) twice, no
+// seed below 101 new.
+TEST(Campaign, AFirstSeedMakesAnIndependentReplicate) {
+    CampaignSettings s;
+    s.first_seed = 101;
+    const CampaignStep first = plan_campaign_step(std::vector<CampaignRun>{}, s);
+    ASSERT_EQ(first.requests.size(), 2u * static_cast<std::size_t>(s.bracket_seeds));
+    for (const RunRequest& r : first.requests)
+        EXPECT_GE(r.seed, 101u);
+    EXPECT_EQ(first.requests.front().seed, 101u);
+    std::vector<CampaignRun> runs;
+    add_runs(runs, s.ratio_lo, s.bracket_seeds, true, 5000, 2e4, 101);
+    add_runs(runs, s.ratio_hi, s.bracket_seeds, false, 0, 2e4, 101);
+    add_runs(runs, 0.5 * (s.ratio_lo + s.ratio_hi), 2, true, 5000, 2e4, 1); // another campaign's
+    const CampaignStep next = plan_campaign_step(runs, s);
+    ASSERT_FALSE(next.requests.empty());
+    for (const RunRequest& r : next.requests)
+        EXPECT_GE(r.seed, 101u) << "ratio " << r.ratio;
 }
 
 // A finished bracket [0.35, 0.369] and design (fractions 0.8, 0.9, 1 of a), with flat arrest
