@@ -279,15 +279,19 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
     for (const CampaignRun& r : runs)
         horizon = std::max(horizon, r.t_max);
     horizon = std::min(horizon, s.max_t_max);
+    // `count` new runs at `ratio`, to the horizon.
+    const auto request_at = [&](double ratio, int count) {
+        request_new(step.requests, groups, ratio, count, horizon, s.first_seed);
+    };
 
     // 1. Bracket.
     const Group* lo = find_group(groups, s.ratio_lo);
     const Group* hi = find_group(groups, s.ratio_hi);
     if (!budget_spent && (!lo || !hi)) {
         if (!lo)
-            request_new(step.requests, groups, s.ratio_lo, s.bracket_seeds, horizon, s.first_seed);
+            request_at(s.ratio_lo, s.bracket_seeds);
         if (!hi)
-            request_new(step.requests, groups, s.ratio_hi, s.bracket_seeds, horizon, s.first_seed);
+            request_at(s.ratio_hi, s.bracket_seeds);
         step.reason = "the first bracket: " + fmt(s.ratio_lo) + " and " + fmt(s.ratio_hi);
         return step;
     }
@@ -311,19 +315,19 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
     step.bracket_hi = b;
     if (!budget_spent) {
         if (a < 0) {
-            request_new(step.requests, groups, groups.front().ratio / 2, s.bracket_seeds, horizon, s.first_seed);
+            request_at(groups.front().ratio / 2, s.bracket_seeds);
             step.reason =
                 "no arrests at the lowest ratio " + fmt(groups.front().ratio) + ": halving it";
             return step;
         }
         if (b < 0) {
-            request_new(step.requests, groups, groups.back().ratio * 1.5, s.bracket_seeds, horizon, s.first_seed);
+            request_at(groups.back().ratio * 1.5, s.bracket_seeds);
             step.reason = "most runs arrested at the highest ratio " + fmt(groups.back().ratio) +
                           ": raising it by half";
             return step;
         }
         if (b - a > s.bracket_width) {
-            request_new(step.requests, groups, 0.5 * (a + b), s.bracket_seeds, horizon, s.first_seed);
+            request_at(0.5 * (a + b), s.bracket_seeds);
             step.reason = "bisecting the bracket [" + fmt(a) + ", " + fmt(b) + "]";
             return step;
         }
@@ -341,7 +345,7 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
             const Group* g = find_group(groups, ratio);
             const int have = g ? static_cast<int>(g->runs.size()) : 0;
             if (have < s.design_seeds)
-                request_new(step.requests, groups, ratio, s.design_seeds - have, horizon, s.first_seed);
+                request_at(ratio, s.design_seeds - have);
         }
         if (!step.requests.empty()) {
             step.reason = "bracket [" + fmt(a) + ", " + fmt(b) + "]: the fit ratios below it";
@@ -429,7 +433,7 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
             return step;
         }
         if ((!fitted_mu_c || below) && b_extended && b - a > s.bisect_width) {
-            request_new(step.requests, groups, 0.5 * (a + b), s.bracket_seeds, horizon, s.first_seed);
+            request_at(0.5 * (a + b), s.bracket_seeds);
             step.reason = "b = " + fmt(b) + " did not arrest by " + fmt(horizon) +
                           (fitted_mu_c ? " though the fit puts it below mu_c"
                                        : " and the fit does not determine mu_c") +
@@ -441,9 +445,9 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
         // No usable fit yet: more seeds nearest mu_c, where the divergence shows.
         const std::size_t n = step.points.size();
         for (std::size_t k = n >= 2 ? n - 2 : 0; k < n; ++k)
-            request_new(step.requests, groups, step.points[k].ratio, s.seeds_per_step, horizon, s.first_seed);
+            request_at(step.points[k].ratio, s.seeds_per_step);
         if (step.requests.empty())
-            request_new(step.requests, groups, a, s.seeds_per_step, horizon, s.first_seed);
+            request_at(a, s.seeds_per_step);
         step.reason = "the fit does not determine mu_c yet (" + std::to_string(n) +
                       " points): more seeds at the top ratios";
         return step;
@@ -471,7 +475,7 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
             best = k;
         }
     }
-    request_new(step.requests, groups, step.points[best].ratio, s.seeds_per_step, horizon, s.first_seed);
+    request_at(step.points[best].ratio, s.seeds_per_step);
     step.reason = "mu_c = " + fmt(step.fit.mu_c) + " [" + fmt(step.low) + ", " + fmt(step.high) +
                   "]: " + std::to_string(s.seeds_per_step) + " seeds at ratio " +
                   fmt(step.points[best].ratio) + ", where they shrink the interval most";

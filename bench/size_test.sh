@@ -10,13 +10,16 @@ export LC_ALL=C # join and sort must agree on the order
 small=$1 large=$2 mu_s=$3 bin=${4:-build/bin}
 [ -r "$small" ] || { echo "size_test.sh: cannot read $small" >&2; exit 2; }
 [ -r "$large" ] || { echo "size_test.sh: cannot read $large" >&2; exit 2; }
+# The records' columns by name (simulate's header), as the scripts of repro/ read them.
+header='NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i }
+'
 # One line per group: ratio n n_arrested m se_m, from postprocess lognormal.
 groups() {
     local file=$1
-    awk -F'\t' -v f="$mu_s" 'NR > 1 && $1 == f { print $2 / $3 }' "$file" | sort -gu |
-        while read -r ratio; do
-            row=$(awk -F'\t' -v f="$mu_s" -v r="$ratio" \
-                'NR == 1 || ($1 == f && sqrt(($2 / $3 - r)^2) < 1e-9)' "$file" |
+    awk -F'\t' -v f="$mu_s" "$header"'NR > 1 && $c["mu_s"] == f { print $c["tau_a"] / $c["p_a"] }' "$file" |
+        sort -gu | while read -r ratio; do
+            row=$(awk -F'\t' -v f="$mu_s" -v r="$ratio" "$header"'
+                NR == 1 || ($c["mu_s"] == f && sqrt(($c["tau_a"] / $c["p_a"] - r)^2) < 1e-9)' "$file" |
                 "$bin/postprocess" lognormal 2> /dev/null | awk 'NR == 3 { print $1, $2, $3, $5 }') ||
                 continue
             if [ -n "$row" ]; then echo "$ratio $row"; fi

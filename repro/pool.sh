@@ -19,30 +19,41 @@ IFS=: read -r -a files <<< "$pool"
 for f in "${files[@]}"; do
     [ -r "$f" ] || { echo "pool.sh: cannot read the pool file $f" >&2; exit 2; }
 done
+# Columns by name from each file's header (files may differ in order, as the scripts of repro/
+# read records).
 row=$(awk -F'\t' -v n="$n" -v f="$mu_s" -v tau="$tau" -v seed="$seed" -v T="$t_max" '
-    FNR == 1 { if ($1 != "mu_s" || $7 != "t_c" || $8 != "t_max" || $12 != "steps") bad = FILENAME; next }
-    $1 == f && $4 == n && $5 == seed && sqrt(($2 - tau)^2) <= 1e-9 * tau {
-        ended = $6 == 1 || $7 < $8 # arrested, or censored early (runaway)
-        if (ended && $7 <= T) { reach = 1e300 } else { reach = $7 }
-        if (reach >= T && reach > best) { best = reach; line = $0 }
+    FNR == 1 {
+        delete c
+        for (i = 1; i <= NF; i++) c[$i] = i
+        split("mu_s tau_a N seed arrested t_c t_max steps wall_s", need, " ")
+        for (k in need) if (!(need[k] in c)) bad = FILENAME
+        next
+    }
+    $c["mu_s"] == f && $c["N"] == n && $c["seed"] == seed && sqrt(($c["tau_a"] - tau)^2) <= 1e-9 * tau {
+        t = $c["t_c"]
+        ended = $c["arrested"] == 1 || t < $c["t_max"] # arrested, or censored early (runaway)
+        reach = ended && t <= T ? 1e300 : t
+        if (reach >= T && reach > best) {
+            best = reach; line = $0; early = ended && t <= T
+            ia = c["arrested"]; it = c["t_c"]; im = c["t_max"]; is = c["steps"]; iw = c["wall_s"]
+        }
     }
     END {
         if (bad != "") { print "bad " bad; exit }
         if (line == "") exit
-        split(line, c, "\t")
-        ended = c[6] == 1 || c[7] < c[8]
-        if (!(ended && c[7] <= T)) { # censored at T, scaled back from t
-            scale = T / c[7]
-            c[6] = 0; c[7] = T; c[12] = sprintf("%d", c[12] * scale + 0.5); c[13] = c[13] * scale
+        nc = split(line, v, "\t")
+        if (!early) { # censored at T, scaled back from t
+            scale = T / v[it]
+            v[ia] = 0; v[it] = T; v[is] = sprintf("%d", v[is] * scale + 0.5); v[iw] = v[iw] * scale
         }
-        c[8] = T
-        out = c[1]
-        for (k = 2; k <= length(c); ++k) out = out "\t" c[k]
+        v[im] = T
+        out = v[1]
+        for (k = 2; k <= nc; ++k) out = out "\t" v[k]
         print out
     }' "${files[@]}")
 case "$row" in
 "") exit 1 ;;
-"bad "*) echo "pool.sh: ${row#bad }: not simulate's records (columns mu_s ... t_c t_max ... steps)" >&2; exit 2 ;;
+"bad "*) echo "pool.sh: ${row#bad }: not simulate's records (no column mu_s, tau_a, N, seed, arrested, t_c, t_max, steps or wall_s)" >&2; exit 2 ;;
 esac
 mkdir -p "$(dirname "$tsv")"
 printf '%s\n' "$row" > "$tsv.tmp"
