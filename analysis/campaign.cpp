@@ -43,6 +43,7 @@ std::vector<std::string> CampaignSettings::validate() const {
     check(target_half_width > 0, "target_half_width must be > 0");
     check(confidence > 0 && confidence < 1, "confidence must be in (0, 1)");
     check(max_runs >= 1, "max_runs must be >= 1");
+    check(mean_min_arrested >= 1, "mean_min_arrested must be >= 1");
     check(extend_factor > 1, "extend_factor must be > 1");
     check(extend_probability > 0 && extend_probability <= 1,
           "extend_probability must be in (0, 1]");
@@ -110,7 +111,11 @@ struct FittedPoint {
 };
 
 std::vector<FittedPoint> fit_points(const std::vector<Group>& groups, double up_to,
-                                    double confidence) {
+                                    const CampaignSettings& s) {
+    MeanIntervalOptions interval;
+    interval.method = s.mean_interval;
+    interval.min_arrested = s.mean_min_arrested;
+    interval.confidence = s.confidence;
     std::vector<FittedPoint> out;
     for (const Group& g : groups) {
         if (g.ratio > up_to * (1 + 1e-12) || g.arrested == 0)
@@ -125,7 +130,7 @@ std::vector<FittedPoint> fit_points(const std::vector<Group>& groups, double up_
                 mu_sum += r->mu;
         }
         const LognormalFit law = fit_lognormal_censored(t, flag);
-        const MeanInterval mean = lognormal_mean_interval(law, confidence);
+        const MeanInterval mean = lognormal_mean_interval(t, flag, law, interval);
         if (!law.ok() || !mean.ok)
             continue;
         FittedPoint p;
@@ -134,6 +139,23 @@ std::vector<FittedPoint> fit_points(const std::vector<Group>& groups, double up_
         p.law = law;
         p.group = &g;
         out.push_back(p);
+    }
+    return out;
+}
+
+// Groups up to `up_to` with arrests whose mean has no interval under the settings (the
+// profile likelihood open above, or too few arrests): the fit cannot use them, and only a
+// longer horizon or more arrests can change that.
+std::vector<const Group*> open_groups(const std::vector<Group>& groups, double up_to,
+                                      const std::vector<FittedPoint>& fitted) {
+    std::vector<const Group*> out;
+    for (const Group& g : groups) {
+        if (g.ratio > up_to * (1 + 1e-12) || g.arrested == 0)
+            continue;
+        const bool used = std::any_of(fitted.begin(), fitted.end(),
+                                      [&](const FittedPoint& p) { return p.group == &g; });
+        if (!used)
+            out.push_back(&g);
     }
     return out;
 }
@@ -164,8 +186,8 @@ double two_sided_z(double confidence) { return detail::normal_quantile(0.5 * (1.
 // The fitted points up to `up_to`, those whose mean falls past the peak left out (the model
 // rises to mu_c).
 std::vector<FittedPoint> screened_points(const std::vector<Group>& groups, double up_to,
-                                         double confidence) {
-    std::vector<FittedPoint> fitted = fit_points(groups, up_to, confidence);
+                                         const CampaignSettings& s) {
+    std::vector<FittedPoint> fitted = fit_points(groups, up_to, s);
     std::vector<double> mu, mean;
     for (const auto& p : fitted) {
         mu.push_back(p.point.mu);
@@ -266,7 +288,7 @@ std::string fmt(double v) {
 MuCEstimate estimate_mu_c(std::span<const CampaignRun> runs, double up_to,
                           const CampaignSettings& settings) {
     const std::vector<Group> groups = group_by_ratio(runs);
-    return estimate_from(screened_points(groups, up_to, settings.confidence), settings);
+    return estimate_from(screened_points(groups, up_to, settings), settings);
 }
 
 CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const CampaignSettings& s) {
@@ -355,7 +377,7 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
 
     // 3. Refine.
     step.phase = CampaignPhase::refine;
-    const std::vector<FittedPoint> fitted = screened_points(groups, a, s.confidence);
+    const std::vector<FittedPoint> fitted = screened_points(groups, a, s);
     const MuCEstimate estimate = estimate_from(fitted, s);
     step.points = estimate.points;
     step.fit = estimate.fit;
@@ -394,6 +416,26 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
             " censored runs likely to arrest (log-normal chance >= " + fmt(s.extend_probability) +
             ")";
         return step;
+    }
+    // A ratio below a whose mean the censored runs leave open above (its profile likelihood
+    // has no upper limit) is left out of the fit, though near mu_c it is the point that
+    // would place the divergence: its censored runs are extended, so that they arrest or
+    // bound the mean. (Under Wald such a point entered with an interval it did not have.)
+    const std::vector<FittedPoint> all_fitted = fit_points(groups, a, s);
+    for (const Group* g : open_groups(groups, a, all_fitted)) {
+        for (const CampaignRun* r : g->runs) {
+            const double until = std::min(s.extend_factor * r->t_max, s.max_t_max);
+            if (!r->arrested && until > r->t_max)
+                step.requests.push_back(RunRequest{r->ratio, r->seed, until, true});
+        }
+        if (!step.requests.empty()) {
+            step.reason = "the mean at ratio " + fmt(g->ratio) + " (" +
+                          std::to_string(g->arrested) + " of " + std::to_string(g->runs.size()) +
+                          " arrested) has no upper limit: extending its " +
+                          std::to_string(step.requests.size()) + " censored runs to " +
+                          fmt(step.requests.front().t_max);
+            return step;
+        }
     }
     // The runs at b, all or mostly censored: where the divergence shows. Extended once (while
     // at the first t_max) when the fit cannot say where mu_c is, or when it puts b below mu_c

@@ -18,6 +18,7 @@
 //     longest t_max any run has reached (at least t_max), so a re-bracketing after extensions
 //     compares like with like.
 #include "analysis/divergence_fit.hpp"
+#include "analysis/lognormal.hpp"
 
 #include <cstdint>
 #include <span>
@@ -62,6 +63,10 @@ struct CampaignSettings {
     // The interval's shape: the profile likelihood of mu_c (chi^2 + z^2, times the same
     // inflation; asymmetric near the divergence), or z se about the estimate.
     bool profile_interval = true;
+    // The interval of each ratio's log-normal mean, the points the power law is fitted to
+    // (the same choice as postprocess ensemble's --mean-interval).
+    MeanIntervalMethod mean_interval = MeanIntervalMethod::profile;
+    long mean_min_arrested = 1;
     long max_runs = 400;        // budget, in runs started (extensions not counted)
     double extend_factor = 3.0; // a censored run is extended to this multiple of its t_max...
     double extend_probability =

@@ -3,10 +3,16 @@
 #include "analysis/gsl_support.hpp"
 
 #include <gsl/gsl_cdf.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <numbers>
 #include <sstream>
+#include <vector>
 
 namespace flowarrest::analysis {
 
@@ -223,6 +229,170 @@ MeanInterval lognormal_mean_interval(const LognormalFit& fit, double confidence)
     r.high = std::exp(log_mean + half);
     r.ok = std::isfinite(r.estimate) && std::isfinite(r.high);
     return r;
+}
+
+namespace {
+
+// The data of one profile: logs taken once, flags expanded.
+struct LogSample {
+    std::vector<double> y;
+    std::vector<std::uint8_t> arrested;
+};
+
+double log_likelihood_of_logs(const LogSample& d, double m, double s) {
+    const double half_log_2pi = 0.5 * std::log(2.0 * std::numbers::pi);
+    const double log_s = std::log(s);
+    double ll = 0.0;
+    for (std::size_t i = 0; i < d.y.size(); ++i) {
+        const double z = (d.y[i] - m) / s;
+        ll += d.arrested[i] ? -d.y[i] - log_s - half_log_2pi - 0.5 * z * z
+                            : detail::log_normal_sf(z);
+    }
+    return ll;
+}
+
+// max over s of l(theta - s^2/2, s), in u = ln s: a coarse scan that brackets the maximum,
+// then golden-section search inside the bracket. The scan's range reaches the s that alone
+// would carry the mean's excess over the estimate (s^2/2 = theta - theta_hat).
+double profile_log_likelihood(const LogSample& d, double theta, double theta_hat, double s_hat) {
+    const auto g = [&](double u) {
+        const double s = std::exp(u);
+        const double ll = log_likelihood_of_logs(d, theta - 0.5 * s * s, s);
+        return std::isfinite(ll) ? ll : -std::numeric_limits<double>::infinity();
+    };
+    const double u_lo = std::log(s_hat) - 6.0;
+    const double u_hi =
+        std::max(std::log(s_hat) + 3.0,
+                 0.5 * std::log(2.0 * std::abs(theta - theta_hat) + s_hat * s_hat) + 2.0);
+    constexpr int scan = 48;
+    const double du = (u_hi - u_lo) / scan;
+    int best = 0;
+    double best_ll = -std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= scan; ++k) {
+        const double v = g(u_lo + k * du);
+        if (v > best_ll) {
+            best_ll = v;
+            best = k;
+        }
+    }
+    double a = u_lo + std::max(best - 1, 0) * du, b = u_lo + std::min(best + 1, scan) * du;
+    const double inv_phi = 0.5 * (std::sqrt(5.0) - 1.0);
+    double c = b - inv_phi * (b - a), e = a + inv_phi * (b - a);
+    double gc = g(c), ge = g(e);
+    for (int it = 0; it < 60 && b - a > 1e-10; ++it) {
+        if (gc > ge) {
+            b = e;
+            e = c;
+            ge = gc;
+            c = b - inv_phi * (b - a);
+            gc = g(c);
+        } else {
+            a = c;
+            c = e;
+            gc = ge;
+            e = a + inv_phi * (b - a);
+            ge = g(e);
+        }
+    }
+    return std::max({best_ll, gc, ge});
+}
+
+struct ProfileRoot {
+    const LogSample* data;
+    double theta_hat, s_hat, ll_hat, threshold;
+};
+
+// 2 [l_hat - l_p(theta)] - chi^2: negative inside the interval, positive outside.
+double profile_excess(double theta, void* params) {
+    const auto* p = static_cast<const ProfileRoot*>(params);
+    return 2.0 * (p->ll_hat - profile_log_likelihood(*p->data, theta, p->theta_hat, p->s_hat)) -
+           p->threshold;
+}
+
+// The limit on one side (direction +1 or -1): steps out from the estimate, doubling, until the
+// profile crosses the threshold or the search bound; then Brent's method on the crossing.
+// Returns false when the profile does not cross within the bound.
+bool profile_limit(ProfileRoot& root, double first_step, int direction, double& limit) {
+    double inside = root.theta_hat, step = first_step, outside = 0.0;
+    const double reach = std::log(profile_search_factor);
+    bool crossed = false;
+    while (step <= 2.0 * reach) {
+        const double trial = root.theta_hat + direction * std::min(step, reach);
+        if (profile_excess(trial, &root) > 0.0) {
+            outside = trial;
+            crossed = true;
+            break;
+        }
+        inside = trial;
+        if (step >= reach)
+            break;
+        step *= 2.0;
+    }
+    if (!crossed)
+        return false;
+    gsl_function f{&profile_excess, &root};
+    std::unique_ptr<gsl_root_fsolver, decltype(&gsl_root_fsolver_free)> solver(
+        gsl_root_fsolver_alloc(gsl_root_fsolver_brent), &gsl_root_fsolver_free);
+    if (gsl_root_fsolver_set(solver.get(), &f, std::min(inside, outside),
+                             std::max(inside, outside)) != GSL_SUCCESS)
+        return false;
+    for (int it = 0; it < 100; ++it) {
+        if (gsl_root_fsolver_iterate(solver.get()) != GSL_SUCCESS)
+            return false;
+        const double lo = gsl_root_fsolver_x_lower(solver.get());
+        const double hi = gsl_root_fsolver_x_upper(solver.get());
+        if (gsl_root_test_interval(lo, hi, 0.0, 1e-10) == GSL_SUCCESS)
+            break;
+    }
+    limit = gsl_root_fsolver_root(solver.get());
+    return std::isfinite(limit);
+}
+
+} // namespace
+
+MeanInterval lognormal_mean_profile_interval(std::span<const double> t,
+                                             std::span<const std::uint8_t> arrested,
+                                             const LognormalFit& fit, double confidence) {
+    detail::init_gsl();
+    MeanInterval r;
+    if (!fit.ok() || !(confidence > 0.0 && confidence < 1.0) || !check_sample(t, arrested).empty())
+        return r;
+    LogSample data;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        data.y.push_back(std::log(t[i]));
+        data.arrested.push_back(is_arrested(arrested, i) ? 1 : 0);
+    }
+    ProfileRoot root{&data, fit.m + 0.5 * fit.s * fit.s, fit.s,
+                     log_likelihood_of_logs(data, fit.m, fit.s),
+                     gsl_cdf_chisq_Pinv(confidence, 1.0)};
+    // First step: the Wald half-width when it is usable, which the limit is usually near.
+    const double var =
+        fit.se_m * fit.se_m + fit.s * fit.s * fit.se_s * fit.se_s + 2.0 * fit.s * fit.cov_ms;
+    const double first =
+        std::isfinite(var) && var > 0.0 ? std::clamp(std::sqrt(var), 1e-3, 1.0) : 0.1;
+    double low = 0.0, high = 0.0;
+    const bool has_low = profile_limit(root, first, -1, low);
+    r.bounded_above = profile_limit(root, first, +1, high);
+    r.estimate = fit.mean;
+    r.low = has_low ? std::exp(low) : 0.0;
+    r.high = r.bounded_above ? std::exp(high) : 0.0;
+    r.ok = has_low && r.bounded_above && std::isfinite(r.estimate) && std::isfinite(r.high) &&
+           r.low <= r.estimate && r.estimate <= r.high;
+    return r;
+}
+
+MeanInterval lognormal_mean_interval(std::span<const double> t,
+                                     std::span<const std::uint8_t> arrested,
+                                     const LognormalFit& fit, const MeanIntervalOptions& options) {
+    if (fit.n_arrested < options.min_arrested)
+        return MeanInterval{};
+    return options.method == MeanIntervalMethod::profile
+               ? lognormal_mean_profile_interval(t, arrested, fit, options.confidence)
+               : lognormal_mean_interval(fit, options.confidence);
+}
+
+std::string to_string(MeanIntervalMethod method) {
+    return method == MeanIntervalMethod::profile ? "profile" : "wald";
 }
 
 } // namespace flowarrest::analysis

@@ -50,8 +50,38 @@ double lognormal_log_likelihood(std::span<const double> t, std::span<const std::
 struct MeanInterval {
     double estimate = 0, low = 0, high = 0;
     bool ok = false;
+    bool bounded_above = true; // false: no upper limit within the profile's search (below)
 };
 MeanInterval lognormal_mean_interval(const LognormalFit& fit, double confidence = 0.95);
+
+// Profile-likelihood (likelihood-ratio) interval of the same mean: the values of
+// theta = ln mean where 2 [l(fit) - max_s l(theta - s^2/2, s)] = chi^2_1(confidence), the
+// interval Meeker & Escobar (Statistical Methods for Reliability Data, 1998, ch. 8) prefer to
+// Wald's for small or heavily censored samples: it follows the likelihood's skew instead of
+// assuming a parabola. Censored runs can leave the likelihood nearly flat towards long
+// times; the upper limit is searched to profile_search_factor times the estimate, and when
+// the profile stays above the threshold there, bounded_above = false and ok = false (the
+// data bound the mean from below only). t and arrested are the data `fit` was fitted to.
+inline constexpr double profile_search_factor = 1e3;
+MeanInterval lognormal_mean_profile_interval(std::span<const double> t,
+                                             std::span<const std::uint8_t> arrested,
+                                             const LognormalFit& fit, double confidence = 0.95);
+
+// Which interval the ensemble and the campaign put on a group's log-normal mean, and the
+// fewest arrests a group needs to get one. One arrest does not determine a spread: the
+// likelihood then rewards a small s through the lone density factor 1/s, bounded only by
+// the gap between that arrest and the horizon, and both intervals come out narrow without
+// cause (docs/statistics.md, "The interval of the log-normal mean").
+enum class MeanIntervalMethod { wald, profile };
+struct MeanIntervalOptions {
+    MeanIntervalMethod method = MeanIntervalMethod::profile;
+    long min_arrested = 1;
+    double confidence = 0.95;
+};
+MeanInterval lognormal_mean_interval(std::span<const double> t,
+                                     std::span<const std::uint8_t> arrested,
+                                     const LognormalFit& fit, const MeanIntervalOptions& options);
+std::string to_string(MeanIntervalMethod method); // "wald" or "profile"
 
 // Checks shared by the fits: every t finite and > 0, flags the same length as t (or empty).
 // Returns an empty string when the sample is usable, otherwise a sentence naming the entry.

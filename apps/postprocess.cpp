@@ -87,7 +87,15 @@ void add_options(PostprocessOptions& o) {
                                      "survival: Greenwood band loglog (stays in [0,1]) or linear")(
         "resamples", po::value<long>()->default_value(100000),
         "bootstrap: resamples B (paper: 1e5)")("seed", po::value<std::uint64_t>()->default_value(1),
-                                               "bootstrap: seed");
+                                               "bootstrap: seed")(
+        "mean-interval",
+        po::value<std::string>()->default_value(
+            analysis::to_string(analysis::MeanIntervalOptions{}.method)),
+        "ensemble, campaign: interval of a group's censored log-normal mean, profile "
+        "(likelihood ratio) or wald (delta method)")(
+        "mean-min-arrested",
+        po::value<long>()->default_value(analysis::MeanIntervalOptions{}.min_arrested),
+        "ensemble, campaign: fewest arrests a group needs for that interval");
     fit.add_options()("mu-column", po::value<std::string>()->default_value("mu"),
                       "stress ratio column")(
         "tbar-column", po::value<std::string>()->default_value("tbar"),
@@ -140,6 +148,20 @@ void add_options(PostprocessOptions& o) {
         "wald-interval", "mu_c's interval as z se instead of the profile likelihood");
 }
 
+// --mean-interval and --mean-min-arrested, checked.
+analysis::MeanIntervalOptions mean_interval_options(const po::variables_map& vm) {
+    analysis::MeanIntervalOptions o;
+    o.method = cli::parse_choice<analysis::MeanIntervalMethod>(
+        "mean-interval", vm["mean-interval"].as<std::string>(),
+        {{"wald", analysis::MeanIntervalMethod::wald},
+         {"profile", analysis::MeanIntervalMethod::profile}});
+    o.min_arrested = vm["mean-min-arrested"].as<long>();
+    if (o.min_arrested < 1)
+        throw ConfigError("--mean-min-arrested must be >= 1 (got " +
+                          std::to_string(o.min_arrested) + ")");
+    return o;
+}
+
 // campaign: the next round of the adaptive campaign (a records file may have no rows yet).
 postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::string& file,
                                         double confidence, std::ostringstream& comment) {
@@ -160,6 +182,9 @@ postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::
     s.extend_factor = vm["extend-factor"].as<double>();
     s.max_t_max = vm["max-t-max"].as<double>();
     s.profile_interval = !vm.count("wald-interval");
+    const analysis::MeanIntervalOptions mean = mean_interval_options(vm);
+    s.mean_interval = mean.method;
+    s.mean_min_arrested = mean.min_arrested;
     s.confidence = confidence;
     const auto problems = s.validate();
     if (!problems.empty())
@@ -348,11 +373,14 @@ int body(int argc, char** argv) {
     if (command == "campaign") {
         table = campaign_table(vm, files[0], confidence, comment);
     } else if (command == "ensemble") {
+        const analysis::MeanIntervalOptions mean = mean_interval_options(vm);
         std::vector<cli::Table> tables;
         for (const auto& f : files)
             tables.push_back(load_table(f));
-        table = postprocess::ensemble_command(tables, boot);
-        comment << " resamples=" << boot.resamples << " seed=" << boot.seed;
+        table = postprocess::ensemble_command(tables, boot, mean);
+        comment << " resamples=" << boot.resamples << " seed=" << boot.seed
+                << " mean_interval=" << analysis::to_string(mean.method)
+                << " mean_min_arrested=" << mean.min_arrested;
     } else if (command == "powerlaw") {
         table = powerlaw_table(vm, files[0], comment);
     } else {

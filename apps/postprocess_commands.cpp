@@ -228,7 +228,8 @@ OutputTable bootstrap_command(const Sample& sample, const BootstrapSettings& set
 }
 
 OutputTable ensemble_command(const std::vector<cli::Table>& tables,
-                             const BootstrapSettings& settings) {
+                             const BootstrapSettings& settings,
+                             const analysis::MeanIntervalOptions& mean_interval) {
     struct Group {
         std::vector<double> t, mu, phi_arrested;
         std::vector<std::uint8_t> arrested;
@@ -310,8 +311,12 @@ OutputTable ensemble_command(const std::vector<cli::Table>& tables,
         row.push_back(mu_all);
         // The censored log-normal's mean: powerlaw --tbar-column ln_mean fits it instead of
         // the arrested-only tbar, which censoring biases low near mu_c.
-        const auto ln_mean = analysis::lognormal_mean_interval(fit, settings.confidence);
-        row.push_back(number_or_undefined(ln_mean.ok, ln_mean.estimate));
+        analysis::MeanIntervalOptions interval = mean_interval;
+        interval.confidence = settings.confidence;
+        const auto ln_mean = analysis::lognormal_mean_interval(g.t, g.arrested, fit, interval);
+        // The estimate stands whenever the fit does; limits only where the interval exists
+        // (a profile open above, or fewer arrests than --mean-min-arrested: NA).
+        row.push_back(number_or_undefined(fit.ok(), fit.mean));
         row.push_back(number_or_undefined(ln_mean.ok, ln_mean.low));
         row.push_back(number_or_undefined(ln_mean.ok, ln_mean.high));
         out.rows.push_back(std::move(row));

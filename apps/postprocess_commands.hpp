@@ -50,8 +50,11 @@ struct BootstrapSettings {
 };
 OutputTable bootstrap_command(const Sample& sample, const BootstrapSettings& settings);
 // simulate's records grouped by (mu_s, tau_a).
+// mean_interval: the interval of each group's censored log-normal mean (ln_mean_lo, _hi);
+// its confidence is settings.confidence.
 OutputTable ensemble_command(const std::vector<cli::Table>& tables,
-                             const BootstrapSettings& settings);
+                             const BootstrapSettings& settings,
+                             const analysis::MeanIntervalOptions& mean_interval = {});
 struct PowerlawColumns {
     std::string mu = "mu", tbar = "tbar", lo = "tbar_lo", hi = "tbar_hi", group = "mu_s";
     // Runs and arrested runs per point (ensemble's n, n_arrested), when present: the screen

@@ -17,3 +17,7 @@ target_link_libraries(shear_rheology PRIVATE flowarrest::sim OpenMP::OpenMP_CXX 
 add_executable(region_probe region_probe.cpp)
 target_link_libraries(region_probe PRIVATE flowarrest::sim OpenMP::OpenMP_CXX flowarrest_warnings
     flowarrest_optimise)
+
+add_executable(mean_interval_coverage mean_interval_coverage.cpp)
+target_link_libraries(mean_interval_coverage PRIVATE flowarrest::analysis GSL::gsl
+    flowarrest_warnings flowarrest_optimise)

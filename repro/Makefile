@@ -75,8 +75,11 @@ $(OUT)/groups.tsv: $(OUT)/runs.tsv $(ROOT)/repro/summarize_runs.sh
 	bash $(ROOT)/repro/summarize_runs.sh $< > $@.tmp
 	mv $@.tmp $@
 
+# MEAN_INTERVAL: the interval of each group's censored log-normal mean, profile (default since
+# 2026-12-21) or wald (the results committed before that; docs/statistics.md).
+MEAN_INTERVAL ?= profile
 $(OUT)/ensemble.tsv: $(OUT)/runs.tsv
-	$(BIN)/postprocess ensemble --resamples $(RESAMPLES) --out $@ $<
+	$(BIN)/postprocess ensemble --resamples $(RESAMPLES) --mean-interval $(MEAN_INTERVAL) --out $@ $<
 
 $(OUT)/powerlaw.tsv: $(OUT)/ensemble.tsv
 	$(BIN)/postprocess powerlaw --out $@ $<

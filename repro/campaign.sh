@@ -91,8 +91,10 @@ while :; do
         exit 1
     fi
 done
-# The grid pipeline's tables from the campaign's records.
-"$bin/postprocess" ensemble --resamples 20000 --out "$dir/ensemble.tsv" "$dir/runs.tsv"
+# The grid pipeline's tables from the campaign's records, with the interval of the group means
+# the campaign planned with (its --mean-interval and --mean-min-arrested, when given).
+read -r -a mean_options <<< "$(grep -oE -- '--mean-(interval|min-arrested)[ =][^ ]+' <<< "$campaign_options" | tr '\n' ' ')"
+"$bin/postprocess" ensemble --resamples 20000 "${mean_options[@]}" --out "$dir/ensemble.tsv" "$dir/runs.tsv"
 "$bin/postprocess" powerlaw --out "$dir/powerlaw.tsv" "$dir/ensemble.tsv" || true
 "$bin/postprocess" powerlaw --tbar-column ln_mean --lo-column ln_mean_lo --hi-column ln_mean_hi \
     --min-arrested-fraction 0 --out "$dir/powerlaw_lognormal.tsv" "$dir/ensemble.tsv" || true

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <random>
@@ -30,8 +31,9 @@ struct SyntheticLaw {
 };
 
 // Settings a measurement may vary without a rebuild (docs/campaign.md):
-// FLOWARREST_CAMPAIGN_DESIGN_SEEDS, FLOWARREST_CAMPAIGN_SEEDS_PER_STEP, and
-// FLOWARREST_CAMPAIGN_INTERVAL=wald for the z se interval instead of the profile.
+// FLOWARREST_CAMPAIGN_DESIGN_SEEDS, FLOWARREST_CAMPAIGN_SEEDS_PER_STEP,
+// FLOWARREST_CAMPAIGN_INTERVAL=wald for the z se interval of mu_c instead of the profile, and
+// FLOWARREST_CAMPAIGN_MEAN_INTERVAL=wald|profile for the interval of each ratio's mean.
 CampaignSettings settings_from_env() {
     CampaignSettings s;
     if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_DESIGN_SEEDS"))
@@ -40,6 +42,9 @@ CampaignSettings settings_from_env() {
         s.seeds_per_step = std::atoi(v);
     const char* interval = std::getenv("FLOWARREST_CAMPAIGN_INTERVAL");
     s.profile_interval = !(interval && std::string(interval) == "wald");
+    if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_MEAN_INTERVAL"))
+        s.mean_interval = std::string(v) == "wald" ? MeanIntervalMethod::wald
+                                                   : MeanIntervalMethod::profile;
     EXPECT_TRUE(s.validate().empty());
     return s;
 }
@@ -91,6 +96,7 @@ TEST(Campaign, BracketsThenFitsAndStopsAtTheTarget) {
     CampaignSettings s;
     ASSERT_TRUE(s.validate().empty());
     const Outcome o = run_campaign(law, 1, s);
+    std::printf("world 1: %ld runs, %ld rounds: %s\n", o.runs, o.rounds, o.last.reason.c_str());
     ASSERT_EQ(o.last.phase, CampaignPhase::done) << o.last.reason;
     // The bracket holds the truth: a arrests (below mu_c), b does not.
     EXPECT_LT(o.last.bracket_lo, law.mu_c);

@@ -148,6 +148,117 @@ TEST(Lognormal, MeanIntervalIsTheFittedMeanAndCoversTheTruth) {
     EXPECT_FALSE(lognormal_mean_interval(fit_lognormal_censored(tc, none)).ok);
 }
 
+namespace {
+std::vector<double> split_numbers(const std::string& text) {
+    std::vector<double> out;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        const std::size_t end = std::min(text.find(',', start), text.size());
+        out.push_back(std::stod(text.substr(start, end - start)));
+        start = end + 1;
+    }
+    return out;
+}
+} // namespace
+
+TEST(Lognormal, MeanProfileIntervalMatchesScipyReference) {
+    // tests/data/make_reference.py: scipy's bounded scalar minimisation over ln s and brentq
+    // on theta, to 1e-13; the same 1e-6 relative bound as the MLE reference.
+    const auto ref = read_tsv(data_path("lognormal_mean_profile.ref.tsv"));
+    ASSERT_EQ(ref.size(), 5u);
+    for (std::size_t r = 0; r < ref.size(); ++r) {
+        const std::string name = ref.text("case")[r];
+        std::vector<double> t;
+        std::vector<std::uint8_t> a;
+        if (ref.text("t")[r] == "file") {
+            const auto data = read_tsv(data_path(name + ".tsv"));
+            t = data.column("t");
+            a = flags(data.column("arrested"));
+        } else {
+            t = split_numbers(ref.text("t")[r]);
+            a = flags(split_numbers(ref.text("arrested")[r]));
+        }
+        const LognormalFit fit = fit_lognormal_censored(t, a);
+        ASSERT_TRUE(fit.ok()) << name;
+        const MeanInterval iv = lognormal_mean_profile_interval(t, a, fit);
+        ASSERT_TRUE(iv.ok) << name;
+        EXPECT_LT(rel(iv.estimate, ref.column("mean")[r]), kReferenceTol) << name;
+        EXPECT_LT(rel(iv.low, ref.column("low")[r]), kReferenceTol) << name;
+        EXPECT_LT(rel(iv.high, ref.column("high")[r]), kReferenceTol) << name;
+    }
+}
+
+TEST(Lognormal, MeanProfileIntervalIsOpenWhenCensoringLeavesTheTailFree) {
+    // One arrest at 50 and seven runs still flowing at 100: the likelihood allows a mean
+    // beyond 1e3 times the estimate at 95%, so there is a lower limit and no upper one.
+    // Wald's interval of the same fit spans [3.7, 1.6e5]: symmetric in ln, it puts a lower
+    // limit far below the one arrest, which no censored run allows.
+    std::vector<double> t(8, 100.0);
+    std::vector<std::uint8_t> a(8, 0);
+    t[0] = 50.0;
+    a[0] = 1;
+    const LognormalFit fit = fit_lognormal_censored(t, a);
+    ASSERT_TRUE(fit.ok());
+    const MeanInterval iv = lognormal_mean_profile_interval(t, a, fit);
+    EXPECT_FALSE(iv.ok);
+    EXPECT_FALSE(iv.bounded_above);
+    EXPECT_GT(iv.low, 50.0); // every run lasted at least 50
+    EXPECT_LT(iv.low, iv.estimate);
+    // Through the options: the same, and a group below min_arrested gets no interval at all.
+    MeanIntervalOptions options;
+    options.method = MeanIntervalMethod::profile;
+    EXPECT_FALSE(lognormal_mean_interval(t, a, fit, options).bounded_above);
+    options.method = MeanIntervalMethod::wald;
+    EXPECT_TRUE(lognormal_mean_interval(t, a, fit, options).ok);
+    options.min_arrested = 2;
+    EXPECT_FALSE(lognormal_mean_interval(t, a, fit, options).ok);
+}
+
+TEST(Lognormal, MeanProfileIntervalCoversAtTheNominalRateWhereWaldDoesNot) {
+    // 1000 samples of n = 8 from LN(ln 1e4, 0.25) censored at the median (half the runs
+    // flowing at t_max, as near mu_c). Coverage among the intervals the pipeline uses (a
+    // profile without an upper limit is left out of the fit, 2% of samples here). Measured
+    // with bench/mean_interval_coverage at 1e4 samples: profile 0.959, Wald 0.901
+    // (docs/statistics.md). Bounds: 4 binomial standard errors at 1000 samples (0.0063)
+    // below the profile's measured rate, and the profile's ahead of Wald's.
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> normal(std::log(1e4), 0.25);
+    const double truth = std::exp(std::log(1e4) + 0.5 * 0.0625), horizon = 1e4;
+    int profile_covered = 0, profile_bounded = 0, wald_covered = 0, fitted = 0;
+    const int samples = 1000;
+    for (int k = 0; k < samples; ++k) {
+        std::vector<double> t(8);
+        std::vector<std::uint8_t> a(8);
+        int arrests = 0;
+        for (std::size_t i = 0; i < t.size(); ++i) {
+            const double v = std::exp(normal(rng));
+            a[i] = v < horizon ? 1 : 0;
+            t[i] = a[i] ? v : horizon;
+            arrests += a[i];
+        }
+        if (arrests == 0)
+            continue;
+        const LognormalFit fit = fit_lognormal_censored(t, a);
+        if (!fit.ok())
+            continue;
+        ++fitted;
+        const MeanInterval p = lognormal_mean_profile_interval(t, a, fit);
+        const MeanInterval w = lognormal_mean_interval(fit);
+        profile_bounded += p.ok;
+        profile_covered += p.ok && p.low <= truth && truth <= p.high;
+        wald_covered += w.ok && w.low <= truth && truth <= w.high;
+    }
+    const double profile_rate = profile_covered / double(profile_bounded);
+    const double wald_rate = wald_covered / double(fitted);
+    std::printf("mean interval coverage, n = 8, half censored: profile %.3f, Wald %.3f (%d fits)\n",
+                profile_rate, wald_rate, fitted);
+    EXPECT_GT(fitted, 0.99 * samples);
+    EXPECT_GT(profile_bounded, 0.95 * fitted);
+    EXPECT_GT(profile_rate, 0.959 - 4 * 0.0063);
+    EXPECT_LT(profile_rate, 0.995);
+    EXPECT_GT(profile_rate, wald_rate);
+}
+
 TEST(Lognormal, ExtremesGiveAnAnswerOrAClearStatusNeverNaN) {
     auto finite = [](const LognormalFit& f) {
         return std::isfinite(f.m) && std::isfinite(f.s) && std::isfinite(f.se_m) &&

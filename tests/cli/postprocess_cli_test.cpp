@@ -53,7 +53,8 @@ TEST_F(PostprocessCli, HelpAndVersion) {
 
 TEST_F(PostprocessCli, UsageErrorsExitTwoWithOneLine) {
     for (const char* args : {"", "frob", "lognormal --no-such-option", "survival --band cubic",
-                             "bootstrap --resamples 1", "lognormal --confidence 2"}) {
+                             "bootstrap --resamples 1", "lognormal --confidence 2",
+                             "ensemble --mean-interval bayes", "ensemble --mean-min-arrested 0"}) {
         const CommandResult r = run(args, "1\n2\n");
         EXPECT_EQ(r.code, 2) << args;
         EXPECT_EQ(count_lines(r.err), 1) << args << ": " << r.err;
@@ -136,6 +137,44 @@ TEST_F(PostprocessCli, EnsembleMuIsTheArrestedStatesMean) {
     EXPECT_NEAR(std::stod(rows[0][16]), (0.30 + 0.32 + 0.60) / 3.0, 1e-12);
     EXPECT_EQ(rows[1][2], "NA");
     EXPECT_NEAR(std::stod(rows[1][16]), 0.70, 1e-12);
+}
+
+TEST_F(PostprocessCli, EnsembleMeanIntervalIsTheProfileAndOpenWhenCensoringAllowsAnyMean) {
+    // One arrest at 50 and seven runs flowing at 100 (Lognormal.MeanProfileIntervalIsOpen...):
+    // by default the profile interval, open above, so ln_mean_lo and _hi are NA and powerlaw
+    // leaves the point out; --mean-interval wald gives the delta-method limits, and the
+    // comment line says which was used.
+    std::string text = kRecordHeader + "1\t1e-5\t1e-4\t10\t1\t1\t50\t100\t0.30\t0.59\t4\t1\t1\n";
+    for (int seed = 2; seed <= 8; ++seed)
+        text += "1\t1e-5\t1e-4\t10\t" + std::to_string(seed) +
+                "\t0\t100\t100\t0.30\t0.59\t4\t1\t1\n";
+    const fs::path in = file("runs.tsv", text);
+    const auto row_of = [](const std::string& out) {
+        std::istringstream lines(out);
+        std::string comment, names, row;
+        std::getline(lines, comment);
+        std::getline(lines, names);
+        std::getline(lines, row);
+        std::map<std::string, std::string> m;
+        const auto n = tab_fields(names), v = tab_fields(row);
+        for (std::size_t k = 0; k < n.size() && k < v.size(); ++k)
+            m[n[k]] = v[k];
+        m["#"] = comment;
+        return m;
+    };
+    const CommandResult p = run("ensemble --resamples 200 " + in.string());
+    ASSERT_EQ(p.code, 0) << p.err;
+    auto r = row_of(p.out);
+    EXPECT_NE(r["#"].find("mean_interval=profile"), std::string::npos) << r["#"];
+    EXPECT_NE(r["ln_mean"], "NA");
+    EXPECT_EQ(r["ln_mean_lo"], "NA");
+    EXPECT_EQ(r["ln_mean_hi"], "NA");
+    const CommandResult w = run("ensemble --resamples 200 --mean-interval wald " + in.string());
+    ASSERT_EQ(w.code, 0) << w.err;
+    r = row_of(w.out);
+    EXPECT_NE(r["#"].find("mean_interval=wald"), std::string::npos) << r["#"];
+    EXPECT_LT(std::stod(r["ln_mean_lo"]), std::stod(r["ln_mean"]));
+    EXPECT_GT(std::stod(r["ln_mean_hi"]), std::stod(r["ln_mean"]));
 }
 
 TEST_F(PostprocessCli, ARunawayRunIsCensoredAtTheTimeItReached) {

@@ -219,3 +219,57 @@ for held in (0.352, 0.36):
         rows.append((held, mode, float(r.x[0]), float(r.x[2]), float(np.exp(r.x[1])),
                      float(2 * r.cost), float(np.sqrt(cov[0, 0]))))
 write("divergence_held.ref.tsv", ["mu_c", "residuals", "alpha", "t0", "A", "chi2", "se_alpha"], rows)
+
+# Profile-likelihood interval of the censored log-normal's mean, theta = ln(e^(m + s^2/2)):
+# the thetas where 2 [l_max - max_s l(theta - s^2/2, s)] = chi2_1(0.95), by bounded scalar
+# minimisation over ln s and brentq on theta (no rng: the cases are read back or fixed).
+# The upper limit is searched to 1e3 times the estimate, as postprocess does; past it: inf.
+def mean_profile_interval(t, arrested, level=0.95, reach=np.log(1e3)):
+    y = np.log(t)
+    ev = arrested == 1
+
+    def ll(m, s):
+        return np.sum(stats.norm.logpdf(y[ev], m, s) - y[ev]) + np.sum(stats.norm.logsf(y[~ev], m, s))
+
+    m_hat, s_hat, l_hat = censored_lognormal_mle(t, arrested)
+    theta_hat = m_hat + 0.5 * s_hat ** 2
+
+    def profile(theta):
+        top = max(np.log(s_hat) + 3, 0.5 * np.log(2 * abs(theta - theta_hat) + s_hat ** 2) + 2)
+        grid = np.linspace(np.log(s_hat) - 6, top, 400)
+        vals = [ll(theta - 0.5 * np.exp(2 * u), np.exp(u)) for u in grid]
+        k = int(np.argmax(vals))
+        lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+        r = optimize.minimize_scalar(lambda u: -ll(theta - 0.5 * np.exp(2 * u), np.exp(u)),
+                                     bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
+        return max(-r.fun, vals[k])
+
+    q = stats.chi2.ppf(level, 1)
+    g = lambda th: 2 * (l_hat - profile(th)) - q
+    limits = []
+    for sign in (-1, 1):
+        edge = theta_hat + sign * reach
+        if g(edge) < 0:
+            limits.append(np.inf)
+            continue
+        limits.append(optimize.brentq(g, theta_hat, edge, xtol=1e-13, rtol=1e-13))
+    return np.exp(theta_hat), np.exp(limits[0]), np.exp(limits[1])
+
+
+rows = []
+profile_cases = [(name, None, None) for name, *_ in cases] + [
+    # one arrest just before the horizon, three censored at it (campaign seeds 101, b's group)
+    ("one_arrest", np.array([58300.0, 6e4, 6e4, 6e4]), np.array([1, 0, 0, 0])),
+    # five uncensored times
+    ("uncensored_five", np.array([3.0, 5.0, 8.0, 13.0, 21.0]), np.array([1, 1, 1, 1, 1])),
+]
+for name, t, arrested in profile_cases:
+    inline = t is not None  # otherwise the data are <name>.tsv: t and arrested say "file"
+    if not inline:
+        data = np.loadtxt(os.path.join(out, name + ".tsv"), skiprows=1)
+        t, arrested = data[:, 0], data[:, 1].astype(int)
+    est, low, high = mean_profile_interval(t, arrested)
+    rows.append((name, ",".join(repr(float(v)) for v in t) if inline else "file",
+                 ",".join(str(int(a)) for a in arrested) if inline else "file",
+                 float(est), float(low), float(high)))
+write("lognormal_mean_profile.ref.tsv", ["case", "t", "arrested", "mean", "low", "high"], rows)

@@ -22,6 +22,17 @@ struct Table {
             }
         throw std::runtime_error("no column " + name);
     }
+    std::vector<std::string> text(const std::string& name) const {
+        for (std::size_t c = 0; c < header.size(); ++c)
+            if (header[c] == name) {
+                std::vector<std::string> out;
+                for (const auto& r : rows)
+                    out.push_back(r[c]);
+                return out;
+            }
+        throw std::runtime_error("no column " + name);
+    }
+    std::size_t size() const { return rows.size(); }
 };
 
 // The tab-separated fields of one line (a trailing newline stays on the last field).
