@@ -164,7 +164,7 @@ struct FitInput {
     std::vector<double> mu, mean, lo, hi;
     DivergenceOptions options;
 };
-FitInput fit_input(const std::vector<CampaignPoint>& pts, double confidence) {
+FitInput fit_input(const std::vector<CampaignPoint>& pts, const CampaignSettings& s) {
     FitInput in;
     for (const auto& p : pts) {
         in.mu.push_back(p.mu);
@@ -172,11 +172,12 @@ FitInput fit_input(const std::vector<CampaignPoint>& pts, double confidence) {
         in.lo.push_back(p.lo);
         in.hi.push_back(p.hi);
     }
-    in.options.confidence = confidence;
+    in.options.confidence = s.confidence;
+    in.options.side_errors = s.side_errors;
     return in;
 }
-DivergenceFit fit_of(const std::vector<CampaignPoint>& pts, double confidence) {
-    const FitInput in = fit_input(pts, confidence);
+DivergenceFit fit_of(const std::vector<CampaignPoint>& pts, const CampaignSettings& s) {
+    const FitInput in = fit_input(pts, s);
     return fit_divergence(in.mu, in.mean, in.lo, in.hi, in.options);
 }
 
@@ -207,12 +208,12 @@ MuCEstimate estimate_from(const std::vector<FittedPoint>& fitted, const Campaign
     for (const auto& p : fitted)
         e.points.push_back(p.point);
     if (e.points.size() >= 5) {
-        e.fit = fit_of(e.points, s.confidence);
+        e.fit = fit_of(e.points, s);
         if (e.fit.ok() && e.fit.std_errors_defined) {
             const double inflation = s.inflate_by_chi2 ? std::max(1.0, e.fit.reduced_chi2) : 1.0;
             const double z = two_sided_z(s.confidence);
             if (s.profile_interval) {
-                const FitInput in = fit_input(e.points, s.confidence);
+                const FitInput in = fit_input(e.points, s);
                 const MuCProfile profile = profile_mu_c(in.mu, in.mean, in.lo, in.hi, e.fit,
                                                         z * z * inflation, in.options);
                 if (profile.ok() && !profile.high_open) {
@@ -506,7 +507,7 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
         moved[k].mean *= factor;
         moved[k].lo *= factor;
         moved[k].hi *= factor;
-        const DivergenceFit f = fit_of(moved, s.confidence);
+        const DivergenceFit f = fit_of(moved, s);
         if (!f.ok())
             continue;
         const double shift = f.mu_c - step.fit.mu_c;

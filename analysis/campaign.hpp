@@ -67,6 +67,9 @@ struct CampaignSettings {
     // (the same choice as postprocess ensemble's --mean-interval).
     MeanIntervalMethod mean_interval = MeanIntervalMethod::profile;
     long mean_min_arrested = 1;
+    // The power law's weights: each point's interval side facing the model, or half its
+    // length (DivergenceOptions::side_errors; postprocess powerlaw --side-errors).
+    bool side_errors = false;
     long max_runs = 400;        // budget, in runs started (extensions not counted)
     double extend_factor = 3.0; // a censored run is extended to this multiple of its t_max...
     double extend_probability =

@@ -33,6 +33,8 @@ namespace {
 // and A can span decades.
 struct Problem {
     std::vector<double> mu, y, sigma;
+    std::vector<double> sigma_above; // with side errors: sigma when the model lies above y
+                                     // (sigma then holds the one below); else empty
     DivergenceResiduals residuals;
     bool fit_t0;
     double t0_fixed;
@@ -49,15 +51,16 @@ struct Problem {
         const double power = std::pow(d, -u[1]);
         const double f = t0(u) + A * power;
         const bool rel = residuals == DivergenceResiduals::relative;
+        const double s = !sigma_above.empty() && f > y[i] ? sigma_above[i] : sigma[i];
         if (jac) {
-            const double scale = rel ? 1.0 / (f * sigma[i]) : 1.0 / sigma[i];
+            const double scale = rel ? 1.0 / (f * s) : 1.0 / s;
             jac[0] = -u[1] * A * power / d * gap * scale;
             jac[1] = -A * power * std::log(d) * scale;
             jac[2] = A * power * scale;
             if (fit_t0)
                 jac[3] = y_min * scale;
         }
-        return rel ? (std::log(f) - std::log(y[i])) / sigma[i] : (f - y[i]) / sigma[i];
+        return rel ? (std::log(f) - std::log(y[i])) / s : (f - y[i]) / s;
     }
     double chi2(const double* u) const {
         double sum = 0.0;
@@ -159,15 +162,26 @@ FitSetup set_up_problem(std::span<const double> mu, std::span<const double> tbar
             return setup;
         }
         double sigma = 1.0;
+        const bool rel = options.residuals == DivergenceResiduals::relative;
         if (setup.weighted) {
             if (!(std::isfinite(lo[i]) && std::isfinite(hi[i]) && lo[i] > 0.0 && lo[i] < hi[i])) {
                 setup.error = point_message("tbar_lo", i, lo[i]) + " and tbar_hi " +
                               std::to_string(hi[i]) + ": need 0 < tbar_lo < tbar_hi";
                 return setup;
             }
-            sigma = options.residuals == DivergenceResiduals::relative
-                        ? (std::log(hi[i]) - std::log(lo[i])) / (2.0 * z)
+            sigma = rel ? (std::log(hi[i]) - std::log(lo[i])) / (2.0 * z)
                         : (hi[i] - lo[i]) / (2.0 * z);
+            if (options.side_errors) {
+                if (!(lo[i] < tbar[i] && tbar[i] < hi[i])) {
+                    setup.error = point_message("tbar", i, tbar[i]) +
+                                  " lies outside its interval: side errors need "
+                                  "tbar_lo < tbar < tbar_hi";
+                    return setup;
+                }
+                sigma = rel ? (std::log(tbar[i]) - std::log(lo[i])) / z : (tbar[i] - lo[i]) / z;
+                problem.sigma_above.push_back(rel ? (std::log(hi[i]) - std::log(tbar[i])) / z
+                                                  : (hi[i] - tbar[i]) / z);
+            }
         }
         problem.mu.push_back(mu[i]);
         problem.y.push_back(tbar[i]);
@@ -235,9 +249,13 @@ void scan_alphas_at_gap(const FitSetup& setup, const DivergenceOptions& options,
         double s_w = 0, s_u = 0, s_uu = 0, s_y = 0, s_uy = 0;
         for (std::size_t i = 0; i < n; ++i) {
             const double u = std::pow(problem.mu_max + gap - problem.mu[i], -alpha);
+            // With side errors the start uses their mean (the optimiser picks the side).
+            const double sig = problem.sigma_above.empty()
+                                   ? problem.sigma[i]
+                                   : 0.5 * (problem.sigma[i] + problem.sigma_above[i]);
             const double w = options.residuals == DivergenceResiduals::relative
                                  ? 1.0 / (problem.y[i] * problem.y[i])
-                                 : 1.0 / (problem.sigma[i] * problem.sigma[i]);
+                                 : 1.0 / (sig * sig);
             s_w += w;
             s_u += w * u;
             s_uu += w * u * u;

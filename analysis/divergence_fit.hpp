@@ -27,6 +27,11 @@ struct DivergenceOptions {
     bool fix_mu_c = false;
     double mu_c_value = 0.0;
     double confidence = 0.95; // level of the (tbar_lo, tbar_hi) intervals that set the weights
+    // An asymmetric interval (the profile likelihood's of a censored mean, say) weighs a
+    // residual by the side the model lies on: (tbar_hi - tbar) / z above the point,
+    // (tbar - tbar_lo) / z below (the PDG's and Barlow's simplest treatment of asymmetric
+    // errors). false: one sigma per point, the interval's length / 2z.
+    bool side_errors = false;
     double alpha_max = 20.0;  // upper bound of alpha (lower bound 0)
 };
 

@@ -109,6 +109,8 @@ void add_options(PostprocessOptions& o) {
         "ignore the CI columns")("residuals", po::value<std::string>()->default_value("relative"),
                                  "relative (ln model - ln tbar, default) or linear (model - tbar)")(
         "fix-t0", po::value<double>(), "hold t0 at this value")(
+        "side-errors", "weigh each residual by its interval's side facing the model (for "
+                       "asymmetric intervals) instead of half the interval's length")(
         "fix-mu-c", po::value<std::string>(),
         "hold mu_c and fit alpha, t0, A: one value for every group, or GROUP=VALUE,... "
         "per group (e.g. 1=0.355,0.065=0.224); points at or above it are left out")(
@@ -182,6 +184,7 @@ postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::
     s.extend_factor = vm["extend-factor"].as<double>();
     s.max_t_max = vm["max-t-max"].as<double>();
     s.profile_interval = !vm.count("wald-interval");
+    s.side_errors = vm.count("side-errors") > 0;
     const analysis::MeanIntervalOptions mean = mean_interval_options(vm);
     s.mean_interval = mean.method;
     s.mean_min_arrested = mean.min_arrested;
@@ -257,6 +260,7 @@ postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::
         options.t0_value = vm["fix-t0"].as<double>();
     }
     options.confidence = vm["ci-level"].as<double>();
+    options.side_errors = vm.count("side-errors") > 0;
     columns.runs = vm["runs-column"].as<std::string>();
     columns.arrested = vm["arrested-count-column"].as<std::string>();
     postprocess::PowerlawScreen screen;
@@ -270,6 +274,8 @@ postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::
                           std::to_string(screen.options.min_arrested_fraction) + ")");
     const auto table = postprocess::powerlaw_command(load_table(file), columns, options, screen);
     comment << " residuals=" << residuals;
+    if (options.side_errors)
+        comment << " side_errors=1";
     if (screen.keep_all)
         comment << " keep_all=1";
     else

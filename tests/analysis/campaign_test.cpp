@@ -33,7 +33,8 @@ struct SyntheticLaw {
 // Settings a measurement may vary without a rebuild (docs/campaign.md):
 // FLOWARREST_CAMPAIGN_DESIGN_SEEDS, FLOWARREST_CAMPAIGN_SEEDS_PER_STEP,
 // FLOWARREST_CAMPAIGN_INTERVAL=wald for the z se interval of mu_c instead of the profile, and
-// FLOWARREST_CAMPAIGN_MEAN_INTERVAL=wald|profile for the interval of each ratio's mean.
+// FLOWARREST_CAMPAIGN_MEAN_INTERVAL=wald|profile for the interval of each ratio's mean, and
+// FLOWARREST_CAMPAIGN_SIDE_ERRORS=1 for the power law weighted by the side facing the model.
 CampaignSettings settings_from_env() {
     CampaignSettings s;
     if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_DESIGN_SEEDS"))
@@ -42,6 +43,8 @@ CampaignSettings settings_from_env() {
         s.seeds_per_step = std::atoi(v);
     const char* interval = std::getenv("FLOWARREST_CAMPAIGN_INTERVAL");
     s.profile_interval = !(interval && std::string(interval) == "wald");
+    if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_SIDE_ERRORS"))
+        s.side_errors = std::string(v) == "1";
     if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_MEAN_INTERVAL"))
         s.mean_interval = std::string(v) == "wald" ? MeanIntervalMethod::wald
                                                    : MeanIntervalMethod::profile;

@@ -47,6 +47,53 @@ TEST(DivergenceFit, MatchesScipyLeastSquaresOnTheSameData) {
     }
 }
 
+// Side errors (postprocess powerlaw --side-errors): on asymmetric intervals (3 times as long
+// above the point as below) against scipy's least_squares with the same piecewise weights
+// (tests/data/make_reference.py), issue 4's 1e-6; and on symmetric ones (in ln, as the
+// relative residuals see them) the same fit as without them: the sigmas then differ only in
+// rounding, which the stopping rule turns into up to ~5e-9 in alpha (bound 1e-7).
+TEST(DivergenceFit, SideErrorsMatchScipyAndReduceToTheSymmetricFit) {
+    const auto data = read_tsv(data_path("divergence_side_errors.tsv"));
+    const auto ref = read_tsv(data_path("divergence_side_errors.ref.tsv"));
+    DivergenceOptions options;
+    options.side_errors = true;
+    const auto fit = fit_divergence(data.column("mu"), data.column("tbar"), data.column("tbar_lo"),
+                                    data.column("tbar_hi"), options);
+    ASSERT_TRUE(fit.ok()) << fit.message;
+    EXPECT_LT(rel(fit.mu_c, ref.column("mu_c")[0]), 1e-6);
+    EXPECT_LT(rel(fit.alpha, ref.column("alpha")[0]), 1e-6);
+    EXPECT_LT(rel(fit.t0, ref.column("t0")[0]), 1e-6);
+    EXPECT_LT(rel(fit.A, ref.column("A")[0]), 1e-6);
+    EXPECT_LT(rel(fit.chi2, ref.column("chi2")[0]), 1e-6);
+    // Without side errors the same intervals give another optimum (the weights differ).
+    const auto plain = fit_divergence(data.column("mu"), data.column("tbar"),
+                                      data.column("tbar_lo"), data.column("tbar_hi"));
+    ASSERT_TRUE(plain.ok());
+    EXPECT_GT(rel(plain.chi2, fit.chi2), 1e-3);
+
+    const auto sym = read_tsv(data_path("divergence_points.tsv"));
+    std::vector<double> lo, hi;
+    for (std::size_t i = 0; i < sym.rows.size(); ++i) { // the geometric centre is tbar
+        const double w = std::log(sym.column("tbar_hi")[i] / sym.column("tbar_lo")[i]) / 2;
+        lo.push_back(sym.column("tbar")[i] * std::exp(-w));
+        hi.push_back(sym.column("tbar")[i] * std::exp(w));
+    }
+    const auto a = fit_divergence(sym.column("mu"), sym.column("tbar"), lo, hi);
+    const auto b = fit_divergence(sym.column("mu"), sym.column("tbar"), lo, hi, options);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_LT(rel(a.mu_c, b.mu_c), 1e-7);
+    EXPECT_LT(rel(a.alpha, b.alpha), 1e-7);
+    EXPECT_LT(rel(a.chi2, b.chi2), 1e-7);
+    // A point outside its own interval cannot say which side is which.
+    std::vector<double> bad_lo = lo;
+    bad_lo[2] = sym.column("tbar")[2] * 1.01;
+    std::vector<double> bad_hi = hi;
+    bad_hi[2] = sym.column("tbar")[2] * 1.5;
+    const auto c = fit_divergence(sym.column("mu"), sym.column("tbar"), bad_lo, bad_hi, options);
+    EXPECT_FALSE(c.ok());
+    EXPECT_NE(c.message.find("outside its interval"), std::string::npos) << c.message;
+}
+
 TEST(DivergenceFit, RecoversExactParametersWithoutNoiseForAlphaUpToFive) {
     const std::vector<double> mu{0.20, 0.24, 0.27, 0.29, 0.30, 0.305, 0.308};
     for (double alpha : {0.5, 1.0, 2.0, 5.0}) {

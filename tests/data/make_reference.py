@@ -273,3 +273,31 @@ for name, t, arrested in profile_cases:
                  ",".join(str(int(a)) for a in arrested) if inline else "file",
                  float(est), float(low), float(high)))
 write("lognormal_mean_profile.ref.tsv", ["case", "t", "arrested", "mean", "low", "high"], rows)
+
+# The divergence fit with side errors (postprocess powerlaw --side-errors) on the same points
+# with asymmetric intervals, lo = tbar e^(-w), hi = tbar e^(3 w) with the points' own w: the
+# residual is weighed by (ln hi - ln tbar)/z where the model lies above the point, by
+# (ln tbar - ln lo)/z below. scipy's bounded trf from the symmetric optimum, then MINPACK lm.
+d = np.loadtxt(os.path.join(out, "divergence_points.tsv"), skiprows=1)
+mu_s, tbar_s = d[:, 0], d[:, 1]
+w = (np.log(d[:, 3]) - np.log(d[:, 1]))
+lo_a, hi_a = tbar_s * np.exp(-w), tbar_s * np.exp(3 * w)
+sig_below, sig_above = np.log(tbar_s / lo_a) / z, np.log(hi_a / tbar_s) / z
+
+
+def res_side(p):
+    mc, al, la, t = p
+    f = t + np.exp(la) * (mc - mu_s) ** (-al)
+    r = np.log(f) - np.log(tbar_s)
+    return r / np.where(r > 0, sig_above, sig_below)
+
+
+r = optimize.least_squares(res_side, [0.3505, 1.2, np.log(2.5), 400.0], method="trf",
+                           bounds=([mu_s.max() + 1e-9, 1e-8, -700, 0.0], [1.0, 20.0, 700, tbar_s.min()]),
+                           xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=100000)
+r = optimize.least_squares(res_side, r.x, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15,
+                           max_nfev=100000)
+write("divergence_side_errors.tsv", ["mu", "tbar", "tbar_lo", "tbar_hi"],
+      [tuple(map(float, v)) for v in zip(mu_s, tbar_s, lo_a, hi_a)])
+write("divergence_side_errors.ref.tsv", ["mu_c", "alpha", "t0", "A", "chi2"],
+      [(float(r.x[0]), float(r.x[1]), float(r.x[3]), float(np.exp(r.x[2])), float(2 * r.cost))])
