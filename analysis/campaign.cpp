@@ -144,8 +144,8 @@ std::vector<FittedPoint> fit_points(const std::vector<Group>& groups, double up_
 }
 
 // Groups up to `up_to` with arrests whose mean has no interval under the settings (the
-// profile likelihood open above, or too few arrests): the fit cannot use them, and only a
-// longer horizon or more arrests can change that.
+// profile likelihood open above, too few arrests, or no log-normal fit): the fit cannot use
+// them, and only a longer horizon or more arrests can change that.
 std::vector<const Group*> open_groups(const std::vector<Group>& groups, double up_to,
                                       const std::vector<FittedPoint>& fitted) {
     std::vector<const Group*> out;
@@ -184,11 +184,8 @@ DivergenceFit fit_of(const std::vector<CampaignPoint>& pts, const CampaignSettin
 // The two-sided normal quantile of a confidence level (1.96 at 0.95).
 double two_sided_z(double confidence) { return detail::normal_quantile(0.5 * (1.0 + confidence)); }
 
-// The fitted points up to `up_to`, those whose mean falls past the peak left out (the model
-// rises to mu_c).
-std::vector<FittedPoint> screened_points(const std::vector<Group>& groups, double up_to,
-                                         const CampaignSettings& s) {
-    std::vector<FittedPoint> fitted = fit_points(groups, up_to, s);
+// The fitted points, those whose mean falls past the peak left out (the model rises to mu_c).
+std::vector<FittedPoint> screened_points(const std::vector<FittedPoint>& fitted) {
     std::vector<double> mu, mean;
     for (const auto& p : fitted) {
         mu.push_back(p.point.mu);
@@ -289,7 +286,7 @@ std::string fmt(double v) {
 MuCEstimate estimate_mu_c(std::span<const CampaignRun> runs, double up_to,
                           const CampaignSettings& settings) {
     const std::vector<Group> groups = group_by_ratio(runs);
-    return estimate_from(screened_points(groups, up_to, settings), settings);
+    return estimate_from(screened_points(fit_points(groups, up_to, settings)), settings);
 }
 
 CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const CampaignSettings& s) {
@@ -378,7 +375,10 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
 
     // 3. Refine.
     step.phase = CampaignPhase::refine;
-    const std::vector<FittedPoint> fitted = screened_points(groups, a, s);
+    // Every ratio up to a with an interval on its mean; the fit's points are those not past
+    // the peak.
+    const std::vector<FittedPoint> all_fitted = fit_points(groups, a, s);
+    const std::vector<FittedPoint> fitted = screened_points(all_fitted);
     const MuCEstimate estimate = estimate_from(fitted, s);
     step.points = estimate.points;
     step.fit = estimate.fit;
@@ -422,7 +422,6 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
     // has no upper limit) is left out of the fit, though near mu_c it is the point that
     // would place the divergence: its censored runs are extended, so that they arrest or
     // bound the mean. (Under Wald such a point entered with an interval it did not have.)
-    const std::vector<FittedPoint> all_fitted = fit_points(groups, a, s);
     for (const Group* g : open_groups(groups, a, all_fitted)) {
         for (const CampaignRun* r : g->runs) {
             const double until = std::min(s.extend_factor * r->t_max, s.max_t_max);

@@ -165,8 +165,8 @@ TEST(Lognormal, MeanProfileIntervalMatchesScipyReference) {
     // tests/data/make_reference.py: scipy's bounded scalar minimisation over ln s and brentq
     // on theta, to 1e-13; the same 1e-6 relative bound as the MLE reference.
     const auto ref = read_tsv(data_path("lognormal_mean_profile.ref.tsv"));
-    ASSERT_EQ(ref.size(), 5u);
-    for (std::size_t r = 0; r < ref.size(); ++r) {
+    ASSERT_EQ(ref.rows.size(), 5u);
+    for (std::size_t r = 0; r < ref.rows.size(); ++r) {
         const std::string name = ref.text("case")[r];
         std::vector<double> t;
         std::vector<std::uint8_t> a;

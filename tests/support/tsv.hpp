@@ -32,7 +32,6 @@ struct Table {
             }
         throw std::runtime_error("no column " + name);
     }
-    std::size_t size() const { return rows.size(); }
 };
 
 // The tab-separated fields of one line (a trailing newline stays on the last field).
