@@ -49,6 +49,10 @@ po::options_description model_options(sim::RunConfig& c, std::uint64_t& seed) {
         "torque-arm", po::value<std::string>()->default_value("radius"),
         "radius (LAMMPS) or contact_point")(
         "skin", po::value<double>(&c.sim.skin)->default_value(0.2), "neighbour skin")(
+        "inner-skin", po::value<double>(&c.sim.inner_skin)->default_value(0.02, "0.02"),
+        "below --skin: the force loop walks only the listed pairs within R_i + R_j + "
+        "inner-skin, refiltered as they move (cost only: the same bits); 0 or >= skin: one "
+        "list")(
         "sort-interval", po::value<long>(&c.sim.sort_interval)->default_value(1000),
         "steps between spatial sorts of the particles (at a list rebuild; 0 = never): cost, "
         "and the order of summation")(

@@ -4,7 +4,7 @@
 // force loop, neighbor builds and integration go to stderr.
 //
 //   bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] [--seed SEED]
-//              [--driver prescribed|stress] [--kernel compact|reference]
+//              [--driver prescribed|stress] [--kernel compact|reference] [--inner-skin S]
 #include "bench/bench_cli.hpp"
 #include "bench/standard_scene.hpp"
 
@@ -38,6 +38,7 @@ struct Options {
     unsigned long seed = 1;
     std::string driver = "prescribed"; // or "stress": Parrinello-Rahman at the measured stress
     std::string kernel = "compact";    // or "reference" (the one-pass kernel, same bits)
+    double inner_skin = -1.0;          // -1: the library's default (SimulationParams)
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -49,7 +50,8 @@ Options parse(int argc, char** argv) {
     flowarrest::bench::parse_options(
         argc, argv, "bench_core",
         "bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] "
-        "[--seed SEED] [--driver prescribed|stress] [--kernel compact|reference]",
+        "[--seed SEED] [--driver prescribed|stress] [--kernel compact|reference] "
+        "[--inner-skin S]",
         [&](const std::string& arg, const std::function<std::string()>& value) {
             if (arg == "--n")
                 o.n = std::stol(value());
@@ -67,6 +69,8 @@ Options parse(int argc, char** argv) {
                 o.driver = value();
             else if (arg == "--kernel")
                 o.kernel = value();
+            else if (arg == "--inner-skin")
+                o.inner_skin = std::stod(value());
             else
                 return false;
             return true;
@@ -83,6 +87,9 @@ Options parse(int argc, char** argv) {
         usage_error("--driver must be prescribed or stress (got " + o.driver + ")");
     if (o.kernel != "compact" && o.kernel != "reference")
         usage_error("--kernel must be compact or reference (got " + o.kernel + ")");
+    if (o.inner_skin != -1.0 && !(o.inner_skin >= 0.0))
+        usage_error("--inner-skin must be >= 0 (0 or >= the scene's skin 0.2: one list; got " +
+                    std::to_string(o.inner_skin) + ")");
     return o;
 }
 
@@ -97,7 +104,8 @@ int main(int argc, char** argv) {
     for (int rep = 0; rep < o.repeat; ++rep) {
         std::unique_ptr<Simulation> scene = flowarrest::bench::prepare_standard_scene(
             o.n, o.mu_s, o.seed,
-            o.kernel == "compact" ? ForceKernel::compact : ForceKernel::reference);
+            o.kernel == "compact" ? ForceKernel::compact : ForceKernel::reference, 1e-3,
+            o.inner_skin);
         Simulation& sim = *scene;
         sim.run(1000);
         if (o.driver == "stress") {
@@ -113,6 +121,7 @@ int main(int argc, char** argv) {
         }
 
         const long rebuilds_before = sim.neighbor_rebuilds();
+        const long filters_before = sim.inner_filters();
         const StepTimings before = sim.timings();
         const double t0 = omp_get_wtime();
         sim.run(o.steps);
@@ -125,11 +134,14 @@ int main(int argc, char** argv) {
                     seconds, throughput, sim.neighbor_rebuilds() - rebuilds_before, z);
         std::fflush(stdout);
         std::fprintf(stderr,
-                     "bench_core: kernel %s; driver %s; phi %.4f; listed pairs per particle %.3f; "
+                     "bench_core: kernel %s; driver %s; inner skin %g; phi %.4f; listed pairs per "
+                     "particle %.3f, in the force loop %.3f; inner refilterings %ld; "
                      "seconds in forces %.3f, neighbors %.3f, integration %.3f\n",
-                     o.kernel.c_str(), o.driver.c_str(),
+                     o.kernel.c_str(), o.driver.c_str(), sim.params().inner_skin,
                      packing_fraction(sim.particles(), sim.cell()),
+                     static_cast<double>(sim.listed_pairs().size()) / static_cast<double>(o.n),
                      static_cast<double>(sim.pairs().size()) / static_cast<double>(o.n),
+                     sim.inner_filters() - filters_before,
                      after.forces - before.forces, after.neighbors - before.neighbors,
                      after.integration - before.integration);
     }

@@ -31,14 +31,17 @@ inline sim::SimulationParams standard_scene_params() {
 inline std::unique_ptr<sim::Simulation> prepare_standard_scene(long n, double mu_s,
                                                                unsigned long seed,
                                                                sim::ForceKernel kernel,
-                                                               double erate = 1e-3) {
+                                                               double erate = 1e-3,
+                                                               double inner_skin = -1.0) {
     using namespace flowarrest::sim;
     Particles particles = make_polydisperse({n, 0.1, 1.0}, seed);
     const double phi_insert = 0.10, phi_dense = 0.600;
     const Cell cell = Cell::cube(cube_edge_for_packing_fraction(particles, phi_insert));
     random_insertion(particles, cell, seed + 1);
 
-    const SimulationParams params = standard_scene_params();
+    SimulationParams params = standard_scene_params();
+    if (inner_skin >= 0.0) // else the library's default
+        params.inner_skin = inner_skin;
     // Affine compression phi 0.10 -> 0.600 in 10000 steps: ln(V0/V1) = 3 rate T.
     const long compress_steps = 10000;
     const double rate = std::log(phi_dense / phi_insert) / (3.0 * compress_steps * params.dt);

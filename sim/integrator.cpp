@@ -103,16 +103,20 @@ kick_one(double* __restrict u, double* __restrict omega, const double* __restric
 // reference could alias the stores, which kept GCC from vectorising: "no vectype"). Never
 // inlined: inlined into its caller, the parameters' __restrict and copies are lost and the
 // loop runs scalar again (measured: integration 0.23 s against 0.095 s at N = 1e3).
-template <bool Affine, bool Rotate, bool Check>
-[[gnu::noinline]] bool kick_and_drift_kernel(double* __restrict u, double* __restrict omega,
+// Checks: 0 none, 1 the full list's test (against s0), 2 also the inner list's (against s1).
+// Returns bit 0 when the full list's limit was passed, bit 1 when the inner list's was.
+template <bool Affine, bool Rotate, int Checks>
+[[gnu::noinline]] int kick_and_drift_kernel(double* __restrict u, double* __restrict omega,
                            double* __restrict s, double* __restrict x,
                            const double* __restrict force, const double* __restrict torque,
                            const double* __restrict inv_mass,
                            const double* __restrict inv_inertia, const double* __restrict s0,
-                           std::int64_t begin, std::int64_t end, const Matrix9 E,
-                           const Matrix9 step_map, const Matrix9 h, const double half_dt,
-                           const double limit_sq) {
+                           const double* __restrict s1, std::int64_t begin, std::int64_t end,
+                           const Matrix9 E, const Matrix9 step_map, const Matrix9 h,
+                           const double half_dt, const double limit_sq,
+                           const double inner_limit_sq) {
     int exceeded = 0;
+    int inner_exceeded = 0;
     for (std::int64_t i = begin; i < end; ++i) {
         const std::int64_t k = 3 * i;
         double ux, uy, uz;
@@ -127,34 +131,41 @@ template <bool Affine, bool Rotate, bool Check>
         x[k] = h.a00 * sx + h.a01 * sy + h.a02 * sz;
         x[k + 1] = h.a10 * sx + h.a11 * sy + h.a12 * sz;
         x[k + 2] = h.a20 * sx + h.a21 * sy + h.a22 * sz;
-        if constexpr (Check) {
+        if constexpr (Checks >= 1) {
             const double dx = sx - s0[k], dy = sy - s0[k + 1], dz = sz - s0[k + 2];
             const double rx = h.a00 * dx + h.a01 * dy + h.a02 * dz;
             const double ry = h.a10 * dx + h.a11 * dy + h.a12 * dz;
             const double rz = h.a20 * dx + h.a21 * dy + h.a22 * dz;
             exceeded |= (rx * rx + ry * ry + rz * rz > limit_sq) ? 1 : 0;
         }
+        if constexpr (Checks >= 2) {
+            const double dx = sx - s1[k], dy = sy - s1[k + 1], dz = sz - s1[k + 2];
+            const double rx = h.a00 * dx + h.a01 * dy + h.a02 * dz;
+            const double ry = h.a10 * dx + h.a11 * dy + h.a12 * dz;
+            const double rz = h.a20 * dx + h.a21 * dy + h.a22 * dz;
+            inner_exceeded |= (rx * rx + ry * ry + rz * rz > inner_limit_sq) ? 1 : 0;
+        }
     }
-    return exceeded != 0;
+    return exceeded | (inner_exceeded << 1);
 }
 
 // f(begin, end) over [0, n): one call on one thread below kMinParallelItems (or with one
 // thread), else one static block of particles per thread, f called from a plain loop (an
 // OpenMP pragma on the loop itself kept GCC from taking the vectorised path inside the
 // outlined function: measured scalar). Each particle's update is independent, so the result
-// does not depend on the thread count. Returns whether some call returned true.
+// does not depend on the thread count. Returns the bitwise or of what the calls returned.
 template <class RangeFunction>
-bool in_thread_blocks(std::int64_t n, RangeFunction f) {
+int in_thread_blocks(std::int64_t n, RangeFunction f) {
     if (n < kMinParallelItems || omp_get_max_threads() == 1)
-        return f(std::int64_t{0}, n);
+        return static_cast<int>(f(std::int64_t{0}, n));
     int any = 0;
 #pragma omp parallel reduction(| : any)
     {
         const auto t = static_cast<std::int64_t>(omp_get_thread_num());
         const auto threads = static_cast<std::int64_t>(omp_get_num_threads());
-        any |= f(n * t / threads, n * (t + 1) / threads) ? 1 : 0;
+        any |= static_cast<int>(f(n * t / threads, n * (t + 1) / threads));
     }
-    return any != 0;
+    return any;
 }
 
 // Calls f with the two flags as compile-time constants (std::bool_constant), so that each
@@ -234,6 +245,13 @@ void kick_particles(Particles& p, const Mat3& L, double dt, bool rotate) {
 
 bool kick_and_drift(Particles& p, Cell& cell, const DriftPlan& plan, double dt, bool rotate,
                     const NeighborList::DisplacementTest& test) {
+    return kick_and_drift(p, cell, plan, dt, rotate, test, NeighborList::DisplacementTest{})
+        .full;
+}
+
+ListChecks kick_and_drift(Particles& p, Cell& cell, const DriftPlan& plan, double dt,
+                          bool rotate, const NeighborList::DisplacementTest& test,
+                          const NeighborList::DisplacementTest& inner_test) {
     // The kick's matrices come from L, which the drift does not change.
     const Mat3& L = cell.velocity_gradient();
     const double half_dt = 0.5 * dt;
@@ -242,27 +260,33 @@ bool kick_and_drift(Particles& p, Cell& cell, const DriftPlan& plan, double dt, 
         cell.set_h(plan.h_new);
     const Matrix9 h(cell.h());
     const Matrix9 step_map(dt * plan.h_mid_inv);
-    const bool check = !test.rebuild_now;
+    // Without the full list's test the list is rebuilt anyway, and with it the inner one.
+    const int checks = test.rebuild_now ? 0 : (inner_test.rebuild_now ? 1 : 2);
     double* u = p.u.data()->data();
     double* omega = p.omega.data()->data();
     double* s = p.s.data()->data();
     double* x = p.x.data()->data();
     const double* force = p.force.data()->data();
     const double* torque = p.torque.data()->data();
-    const double* s0 = check ? test.s_at_build->data()->data() : nullptr;
-    return with_flags(!L.isZero(0.0), rotate, [&](auto affine, auto rot) {
+    const double* s0 = checks >= 1 ? test.s_at_build->data()->data() : nullptr;
+    const double* s1 = checks >= 2 ? inner_test.s_at_build->data()->data() : nullptr;
+    const int passed = with_flags(!L.isZero(0.0), rotate, [&](auto affine, auto rot) {
         return in_thread_blocks(
             static_cast<std::int64_t>(p.size()), [&](std::int64_t begin, std::int64_t end) {
-                return check ? kick_and_drift_kernel<affine(), rot(), true>(
-                                   u, omega, s, x, force, torque, p.inv_mass.data(),
-                                   p.inv_inertia.data(), s0, begin, end, E, step_map, h,
-                                   half_dt, test.limit_sq)
-                             : kick_and_drift_kernel<affine(), rot(), false>(
-                                   u, omega, s, x, force, torque, p.inv_mass.data(),
-                                   p.inv_inertia.data(), s0, begin, end, E, step_map, h,
-                                   half_dt, test.limit_sq);
+                const auto run = [&](auto checks_constant) {
+                    return kick_and_drift_kernel<affine(), rot(), decltype(checks_constant)::value>(
+                        u, omega, s, x, force, torque, p.inv_mass.data(), p.inv_inertia.data(),
+                        s0, s1, begin, end, E, step_map, h, half_dt, test.limit_sq,
+                        inner_test.limit_sq);
+                };
+                if (checks == 2)
+                    return run(std::integral_constant<int, 2>{});
+                if (checks == 1)
+                    return run(std::integral_constant<int, 1>{});
+                return run(std::integral_constant<int, 0>{});
             });
     });
+    return {(passed & 1) != 0, (passed & 2) != 0};
 }
 
 Mat3 kick_particles_and_kinetic_sum(Particles& p, const Mat3& L, double dt, bool rotate,

@@ -33,6 +33,15 @@ struct DriftPlan {
 DriftPlan plan_drift(const Cell& cell, double dt, long step);
 bool kick_and_drift(Particles& p, Cell& cell, const DriftPlan& plan, double dt, bool rotate,
                     const NeighborList::DisplacementTest& test);
+// The same with the inner list's test folded in too (NeighborList::inner_displacement_test
+// for plan.h_new; checked only when the full list's test is): which limits were passed.
+struct ListChecks {
+    bool full = false;  // some particle moved past the full list's limit
+    bool inner = false; // ... past the inner list's limit
+};
+ListChecks kick_and_drift(Particles& p, Cell& cell, const DriftPlan& plan, double dt,
+                          bool rotate, const NeighborList::DisplacementTest& test,
+                          const NeighborList::DisplacementTest& inner_test);
 
 // The second half kick with the kinetic stress sum m u u^T of the kicked velocities
 // accumulated in the same pass when the loop runs on one thread (the sum in particle order

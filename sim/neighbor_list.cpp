@@ -28,6 +28,21 @@ ImageShifts::ImageShifts(const Mat3& h) {
 
 namespace {
 
+// Transpose of a list by counting sort: for each particle, the pairs where it is j, in pair
+// order.
+void fill_columns(PairList& pairs, std::size_t n) {
+    pairs.col_start.assign(n + 1, 0);
+    for (auto jj : pairs.j)
+        ++pairs.col_start[static_cast<std::size_t>(jj) + 1];
+    for (std::size_t i = 0; i < n; ++i)
+        pairs.col_start[i + 1] += pairs.col_start[i];
+    pairs.col_pair.resize(pairs.j.size());
+    std::vector<std::int32_t> fill(pairs.col_start.begin(), pairs.col_start.end() - 1);
+    for (std::size_t p = 0; p < pairs.j.size(); ++p)
+        pairs.col_pair[static_cast<std::size_t>(fill[static_cast<std::size_t>(pairs.j[p])]++)] =
+            static_cast<std::int32_t>(p);
+}
+
 // Bins to scan along one axis around bin b: the three neighbours when there are at least
 // three bins (so that they are distinct), otherwise every bin.
 int axis_bins(int b, int n, int out[3]) {
@@ -173,39 +188,100 @@ void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& 
                             local_image[static_cast<std::size_t>(t)].end());
     }
 
-    // Transpose by counting sort: for each particle, the pairs where it is j, in pair order.
-    pairs_.col_start.assign(n + 1, 0);
-    for (auto jj : pairs_.j)
-        ++pairs_.col_start[static_cast<std::size_t>(jj) + 1];
-    for (std::size_t i = 0; i < n; ++i)
-        pairs_.col_start[i + 1] += pairs_.col_start[i];
-    pairs_.col_pair.resize(pairs_.j.size());
-    {
-        std::vector<std::int32_t> fill(pairs_.col_start.begin(), pairs_.col_start.end() - 1);
-        for (std::size_t p = 0; p < pairs_.j.size(); ++p)
-            pairs_
-                .col_pair[static_cast<std::size_t>(fill[static_cast<std::size_t>(pairs_.j[p])]++)] =
-                static_cast<std::int32_t>(p);
-    }
+    fill_columns(pairs_, n);
 
     s_at_build_ = s;
     h_at_build_ = h;
     h_inv_at_build_ = cell.h_inv();
+    if (two_level())
+        filter_inner(s, radius, cell);
 }
 
-NeighborList::DisplacementTest NeighborList::displacement_test(std::size_t n,
-                                                             const Mat3& h) const {
-    DisplacementTest test;
-    if (n != s_at_build_.size())
+void NeighborList::filter_inner(const std::vector<Vec3>& s, const std::vector<double>& radius,
+                                const Cell& cell) {
+    const std::size_t n = s.size();
+    const double max_radius = n ? *std::max_element(radius.begin(), radius.end()) : 0.0;
+    r_inner_ = 2.0 * max_radius + inner_skin_;
+    const Mat3& h = cell.h();
+    // Real positions h s and image shifts h n, as the force loop forms r_ij (a margin of
+    // rounding against inner_skin, which only decides what is listed).
+    x_scratch_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+        x_scratch_[i] = h * s[i];
+    const ImageShifts shifts(h);
+    // Sequential, in the full list's order: the inner list is its subsequence. Branch-free
+    // as the force loop's distance pass (every entry written, the index advanced by the
+    // test): the keep-or-drop branch is unpredictable.
+    const std::size_t full_size = pairs_.size();
+    inner_.row_start.assign(n + 1, 0);
+    inner_.j.resize(full_size);
+    inner_.image.resize(full_size);
+    inner_to_full_.resize(full_size);
+    const std::int32_t* const full_row = pairs_.row_start.data();
+    const std::int32_t* const full_j = pairs_.j.data();
+    const std::uint8_t* const full_image = pairs_.image.data();
+    const Vec3* const x = x_scratch_.data();
+    std::int32_t* const inner_row = inner_.row_start.data();
+    std::int32_t* const inner_j = inner_.j.data();
+    std::uint8_t* const inner_image = inner_.image.data();
+    std::int32_t* const to_full = inner_to_full_.data();
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 x_i = x[i];
+        const double r_i = radius[i] + inner_skin_;
+        const auto p_end = static_cast<std::size_t>(full_row[i + 1]);
+        for (auto p = static_cast<std::size_t>(full_row[i]); p < p_end; ++p) {
+            const auto jj = static_cast<std::size_t>(full_j[p]);
+            const double range = r_i + radius[jj];
+            const bool keep =
+                (x_i - x[jj] - shifts.shift[full_image[p]]).squaredNorm() < range * range;
+            inner_j[k] = full_j[p];
+            inner_image[k] = full_image[p];
+            to_full[k] = static_cast<std::int32_t>(p);
+            k += static_cast<std::size_t>(keep);
+        }
+        inner_row[i + 1] = static_cast<std::int32_t>(k);
+    }
+    inner_.j.resize(k);
+    inner_.image.resize(k);
+    inner_to_full_.resize(k);
+    fill_columns(inner_, n);
+    s_at_inner_ = s;
+    h_at_inner_ = h;
+    h_inv_at_inner_ = cell.h_inv();
+}
+
+namespace {
+
+// The displacement test of a list built at (s_ref, h_ref) with this skin and listing range.
+NeighborList::DisplacementTest test_against(std::size_t n, const Mat3& h,
+                                            const std::vector<Vec3>& s_ref, const Mat3& h_ref,
+                                            const Mat3& h_inv_ref, double skin, double r_list) {
+    NeighborList::DisplacementTest test;
+    if (n != s_ref.size())
         return test;
-    const double strain = ((h - h_at_build_) * h_inv_at_build_).norm(); // Frobenius >= 2-norm
-    const double budget = skin_ - strain * r_list_;
+    const double strain = ((h - h_ref) * h_inv_ref).norm(); // Frobenius >= 2-norm
+    const double budget = skin - strain * r_list;
     if (budget <= 0.0)
         return test;
     test.rebuild_now = false;
     test.limit_sq = 0.25 * budget * budget; // 2 |d| > budget  <=>  |d|^2 > budget^2/4
-    test.s_at_build = &s_at_build_;
+    test.s_at_build = &s_ref;
     return test;
+}
+
+} // namespace
+
+NeighborList::DisplacementTest NeighborList::displacement_test(std::size_t n,
+                                                             const Mat3& h) const {
+    return test_against(n, h, s_at_build_, h_at_build_, h_inv_at_build_, skin_, r_list_);
+}
+
+NeighborList::DisplacementTest NeighborList::inner_displacement_test(std::size_t n,
+                                                                   const Mat3& h) const {
+    if (!two_level())
+        return {};
+    return test_against(n, h, s_at_inner_, h_at_inner_, h_inv_at_inner_, inner_skin_, r_inner_);
 }
 
 bool NeighborList::needs_rebuild(const std::vector<Vec3>& s, const Cell& cell) const {

@@ -52,10 +52,17 @@ struct NeighborState {
     double r_list = 0;
 };
 
+// Two levels (docs/performance.md, "The inner list"): with an inner skin in (0, skin), the
+// force loop walks an inner list, the listed pairs with |r_ij| < R_i + R_j + inner_skin,
+// filtered from the full list in its order and refiltered when the particles have used up
+// the inner skin; the full list is rebuilt exactly when it would be without the inner one.
+// Every contact is in both lists and in the same order, so forces are the same bits.
 class NeighborList {
   public:
-    // skin: extra listing distance beyond contact, in d; > 0.
-    explicit NeighborList(double skin = 0.2) : skin_(skin) {}
+    // skin: extra listing distance beyond contact, in d; > 0. inner_skin: in (0, skin) for two
+    // levels; 0 or >= skin for one.
+    explicit NeighborList(double skin = 0.2, double inner_skin = 0.0)
+        : skin_(skin), inner_skin_(inner_skin) {}
 
     // Builds the list from scaled positions wrapped into [0, 1). Throws ConfigError when the
     // cell is narrower than twice the listing range, where the minimum image is not unique.
@@ -76,10 +83,27 @@ class NeighborList {
     };
     DisplacementTest displacement_test(std::size_t n, const Mat3& h) const;
 
+    // The inner list: the same test against the positions and cell of its last filtering,
+    // with the inner skin (rebuild_now when there is no inner list).
+    DisplacementTest inner_displacement_test(std::size_t n, const Mat3& h) const;
+    // Refilters the inner list from the full one at the current (unwrapped) scaled positions.
+    // build() calls it; a caller calls it when inner_displacement_test says so.
+    void filter_inner(const std::vector<Vec3>& s, const std::vector<double>& radius,
+                      const Cell& cell);
+    bool two_level() const { return inner_skin_ > 0.0 && inner_skin_ < skin_; }
+    double inner_skin() const { return inner_skin_; }
+
+    // The full list (every pair within R_i + R_j + skin at the build).
     const PairList& pairs() const { return pairs_; }
+    // The list the force loop walks: the inner list when there is one, else pairs().
+    const PairList& force_pairs() const { return two_level() ? inner_ : pairs_; }
+    // Index in pairs() of each pair of force_pairs() (empty without an inner list).
+    const std::vector<std::int32_t>& inner_to_full() const { return inner_to_full_; }
     NeighborState state() const {
         return {pairs_, s_at_build_, h_at_build_, h_inv_at_build_, r_list_};
     }
+    // The full list only: a caller with an inner list calls filter_inner after restore
+    // (the forces do not depend on when the inner list was filtered).
     void restore(const NeighborState& st) {
         pairs_ = st.pairs;
         s_at_build_ = st.s_at_build;
@@ -92,11 +116,20 @@ class NeighborList {
 
   private:
     double skin_;
+    double inner_skin_;
     double r_list_ = 0.0; // largest listing distance, max(R_i + R_j) + skin
     PairList pairs_;
     std::vector<Vec3> s_at_build_;
     Mat3 h_at_build_ = Mat3::Identity();
     Mat3 h_inv_at_build_ = Mat3::Identity();
+    // The inner list and the state of its last filtering.
+    double r_inner_ = 0.0; // max(R_i + R_j) + inner_skin
+    PairList inner_;
+    std::vector<std::int32_t> inner_to_full_;
+    std::vector<Vec3> s_at_inner_;
+    Mat3 h_at_inner_ = Mat3::Identity();
+    Mat3 h_inv_at_inner_ = Mat3::Identity();
+    std::vector<Vec3> x_scratch_; // h s at a filtering
     // Bins in scaled space (reused between builds to avoid allocation).
     std::vector<std::int32_t> bin_of_;
     std::vector<std::int32_t> bin_start_;

@@ -33,6 +33,7 @@ template <class Config, class Visitor> void visit_config_fields(Config& c, Visit
     visit("torque_arm", ct.torque_arm, a);
     visit("dt", c.sim.dt, a);
     visit("skin", c.sim.skin, a);
+    visit("inner_skin", c.sim.inner_skin, o); // cost only: a run is the same bits without it
     visit("sort_interval", c.sim.sort_interval, a);
     visit("drag", c.sim.drag, a);
     visit("finite_check_interval", c.sim.finite_check_interval, a);

@@ -20,6 +20,8 @@ std::vector<std::string> SimulationParams::validate() const {
         problems.push_back(must_be("dt", dt, "> 0"));
     if (!(std::isfinite(skin) && skin > 0.0))
         problems.push_back(must_be("skin", skin, "> 0"));
+    if (!(std::isfinite(inner_skin) && inner_skin >= 0.0))
+        problems.push_back(must_be("inner_skin", inner_skin, ">= 0"));
     if (!(std::isfinite(drag) && drag >= 0.0))
         problems.push_back(must_be("drag", drag, ">= 0"));
     if (!(max_overlap_ratio > 0.0 && max_overlap_ratio < 1.0))
@@ -35,7 +37,7 @@ std::vector<std::string> SimulationParams::validate() const {
 Simulation::Simulation(Particles particles, const Cell& cell, const SimulationParams& params,
                        std::unique_ptr<CellDriver> driver)
     : particles_(std::move(particles)), cell_(cell), params_(params), driver_(std::move(driver)),
-      neighbors_(params.skin) {
+      neighbors_(params.skin, params.inner_skin) {
     throw_if_invalid(params_.validate());
     if (particles_.size() == 0)
         throw ConfigError("number of particles N must be > 0 (got 0)");
@@ -50,7 +52,8 @@ Simulation::Simulation(Particles particles, const Cell& cell, const SimulationPa
 Simulation::Simulation(const SimulationState& st, const SimulationParams& params,
                        std::unique_ptr<CellDriver> driver)
     : particles_(st.particles), ids_(st.ids), last_sort_step_(st.last_sort_step), cell_(st.h, st.L),
-      params_(params), driver_(std::move(driver)), neighbors_(params.skin), springs_(st.springs),
+      params_(params), driver_(std::move(driver)), neighbors_(params.skin, params.inner_skin),
+      springs_(st.springs),
       sums_(st.sums), step_(st.step), rebuilds_(st.rebuilds), reductions_(st.reductions) {
     throw_if_invalid(params_.validate());
     if (!driver_)
@@ -58,13 +61,33 @@ Simulation::Simulation(const SimulationState& st, const SimulationParams& params
     if (particles_.size() == 0 || ids_.size() != particles_.size())
         throw ConfigError("saved state: particle arrays and ids differ in length");
     neighbors_.restore(st.neighbors);
+    // The saved springs are parallel to the full list (state()).
     if (params_.contact.frictional() && springs_.size() != neighbors_.pairs().size())
         throw ConfigError("saved state: springs and pairs differ in number");
+    if (neighbors_.two_level()) {
+        // Filtered now rather than when the saved run last did: the forces do not depend on it.
+        springs_by_full_.swap(springs_);
+        neighbors_.filter_inner(particles_.s, particles_.radius, cell_);
+        if (params_.contact.frictional()) {
+            const auto& to_full = neighbors_.inner_to_full();
+            springs_.resize(to_full.size());
+            for (std::size_t q = 0; q < to_full.size(); ++q)
+                springs_[q] = springs_by_full_[static_cast<std::size_t>(to_full[q])];
+        }
+    }
 }
 
 SimulationState Simulation::state() const {
-    return {particles_,         ids_,     last_sort_step_, cell_.h(), cell_.velocity_gradient(),
-            neighbors_.state(), springs_, sums_,           step_,     rebuilds_,
+    // Springs parallel to the full list, so that a state does not depend on the inner one.
+    std::vector<TangentialSpring> springs = springs_;
+    if (neighbors_.two_level() && !springs_.empty()) {
+        springs.assign(neighbors_.pairs().size(), TangentialSpring{});
+        const auto& to_full = neighbors_.inner_to_full();
+        for (std::size_t q = 0; q < to_full.size(); ++q)
+            springs[static_cast<std::size_t>(to_full[q])] = springs_[q];
+    }
+    return {particles_,         ids_,    last_sort_step_, cell_.h(), cell_.velocity_gradient(),
+            neighbors_.state(), springs, sums_,           step_,     rebuilds_,
             reductions_};
 }
 
@@ -79,8 +102,8 @@ void Simulation::set_contact_params(const ContactParams& contact) {
     params_.contact = contact;
     if (!contact.frictional())
         springs_.clear(); // a frictionless model keeps no history
-    else if (springs_.size() != neighbors_.pairs().size())
-        springs_.assign(neighbors_.pairs().size(), TangentialSpring{});
+    else if (springs_.size() != neighbors_.force_pairs().size())
+        springs_.assign(neighbors_.force_pairs().size(), TangentialSpring{});
 }
 
 void Simulation::set_drag(double drag) {
@@ -128,16 +151,37 @@ void Simulation::rebuild_list(bool force_reduction) {
     update_real_positions(particles_, cell_);
     // The old list is only needed to carry the springs: a frictionless run does not copy it.
     const bool carry = params_.contact.frictional();
-    const PairList old_pairs = carry ? neighbors_.pairs() : PairList{};
+    // Every contact, so every nonzero spring, is in the force loop's list.
+    const PairList old_pairs = carry ? neighbors_.force_pairs() : PairList{};
     neighbors_.build(particles_.s, particles_.radius, cell_);
     if (carry)
-        springs_ = carry_springs(old_pairs, springs_, neighbors_.pairs(), new_to_old);
+        springs_ = carry_springs(old_pairs, springs_, neighbors_.force_pairs(), new_to_old);
     ++rebuilds_;
+}
+
+void Simulation::refilter_inner_list() {
+    // The springs go through the full list's indices: the pairs that stay keep theirs, new
+    // ones start at zero (they did not touch: the old inner list held every contact).
+    const bool carry = params_.contact.frictional();
+    if (carry) {
+        springs_by_full_.assign(neighbors_.pairs().size(), TangentialSpring{});
+        const auto& to_full = neighbors_.inner_to_full();
+        for (std::size_t q = 0; q < to_full.size(); ++q)
+            springs_by_full_[static_cast<std::size_t>(to_full[q])] = springs_[q];
+    }
+    neighbors_.filter_inner(particles_.s, particles_.radius, cell_);
+    if (carry) {
+        const auto& to_full = neighbors_.inner_to_full();
+        springs_.resize(to_full.size());
+        for (std::size_t q = 0; q < to_full.size(); ++q)
+            springs_[q] = springs_by_full_[static_cast<std::size_t>(to_full[q])];
+    }
+    ++inner_filters_;
 }
 
 void Simulation::recompute_forces() {
     stress_valid_ = false;
-    sums_ = compute_forces(params_.contact, cell_, neighbors_.pairs(), springs_, params_.dt,
+    sums_ = compute_forces(params_.contact, cell_, neighbors_.force_pairs(), springs_, params_.dt,
                            params_.drag, particles_, scratch_);
     check_overlap();
 }
@@ -164,14 +208,21 @@ void Simulation::step() {
     const DriftPlan plan = plan_drift(cell_, dt, step_ + 1);
     const NeighborList::DisplacementTest test =
         neighbors_.displacement_test(particles_.size(), plan.h_new);
-    const bool moved_past_skin = kick_and_drift(particles_, cell_, plan, dt, rotate, test);
+    const NeighborList::DisplacementTest inner_test =
+        neighbors_.inner_displacement_test(particles_.size(), plan.h_new);
+    const ListChecks moved =
+        kick_and_drift(particles_, cell_, plan, dt, rotate, test, inner_test);
     ++step_;
     const double t1 = omp_get_wtime();
 
-    const bool must_rebuild = cell_.needs_reduction() || test.rebuild_now || moved_past_skin;
+    // The full list is rebuilt on exactly the steps it would be without the inner one.
+    const bool must_rebuild = cell_.needs_reduction() || test.rebuild_now || moved.full;
     double t2 = omp_get_wtime();
     if (must_rebuild) {
         rebuild_list();
+        t2 = omp_get_wtime();
+    } else if (neighbors_.two_level() && (inner_test.rebuild_now || moved.inner)) {
+        refilter_inner_list();
         t2 = omp_get_wtime();
     }
     recompute_forces();

@@ -18,6 +18,10 @@ struct SimulationParams {
     ContactParams contact;
     double dt = 0.02;               // time step, tau0 = sqrt(m/k_n); PRL value
     double skin = 0.2;              // neighbor skin, d: a pair is listed when r < R_i + R_j + skin
+    double inner_skin = 0.02;       // below skin: the force loop walks the listed pairs within
+                                    // R_i + R_j + inner_skin, refiltered as they move
+                                    // (NeighborList; the same bits, less work per step;
+                                    // docs/performance.md). 0 or >= skin: one list
     double drag = 0.0;              // viscous drag F = -drag u, m/tau0; 0 = none
     double max_overlap_ratio = 0.2; // delta / (R_i + R_j) above which the run has blown up
     long finite_check_interval = 100; // steps between full scans for non-finite values, >= 1
@@ -91,7 +95,11 @@ class Simulation {
     }
     const Cell& cell() const { return cell_; }
     const SimulationParams& params() const { return params_; }
-    const PairList& pairs() const { return neighbors_.pairs(); }
+    // The pairs the force loop walks (the inner list when params().inner_skin > 0); springs()
+    // is parallel to it.
+    const PairList& pairs() const { return neighbors_.force_pairs(); }
+    // Every listed pair (within R_i + R_j + skin at the last build).
+    const PairList& listed_pairs() const { return neighbors_.pairs(); }
     // Largest pair distance the neighbour list holds (max diameter + skin); 0 before a build.
     double listing_range() const { return neighbors_.listing_range(); }
     const std::vector<TangentialSpring>& springs() const { return springs_; }
@@ -105,10 +113,13 @@ class Simulation {
     double time() const { return static_cast<double>(step_) * params_.dt; }
     long neighbor_rebuilds() const { return rebuilds_; }
     long lattice_reductions() const { return reductions_; }
+    // Refilterings of the inner list between rebuilds (0 without one).
+    long inner_filters() const { return inner_filters_; }
     const StepTimings& timings() const { return timings_; }
 
   private:
     void rebuild_list(bool force_reduction = false);
+    void refilter_inner_list();
     void check_overlap() const;
     void check_finite() const;
 
@@ -119,12 +130,14 @@ class Simulation {
     SimulationParams params_;
     std::unique_ptr<CellDriver> driver_;
     NeighborList neighbors_;
-    std::vector<TangentialSpring> springs_; // parallel to the pair list; empty when frictionless
+    std::vector<TangentialSpring> springs_; // parallel to pairs(); empty when frictionless
+    std::vector<TangentialSpring> springs_by_full_; // scratch: springs_ moved to the full list
     ForceScratch scratch_;
     ForceSums sums_;
     long step_ = 0;
     long rebuilds_ = 0;
     long reductions_ = 0;
+    long inner_filters_ = 0;
     StepTimings timings_;
     // The stress after a step's second kick is the one the next step's first kick needs
     // (same u, same virial): computed once, used twice.

@@ -94,6 +94,14 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
     expect_bit_identical_resume(small_frictional_run());
 }
 
+// With the inner list the saved state holds the full list and its springs; the resumed run
+// filters its inner list anew, at other steps than the uninterrupted one, and must not differ.
+TEST(Checkpoint, ResumeWithTheInnerListIsBitIdentical) {
+    RunConfig c = small_frictional_run();
+    c.sim.inner_skin = 0.03;
+    expect_bit_identical_resume(c);
+}
+
 TEST(Checkpoint, ResumeIsBitIdenticalInEveryControlMode) {
     {
         RunConfig legacy = small_frictional_run();
@@ -212,6 +220,7 @@ TEST(Checkpoint, EveryConfigurationFieldRoundTripsThroughTheRunFile) {
     ct.torque_arm = TorqueArm::contact_point;
     c.sim.dt = 0.015;
     c.sim.skin = 0.25;
+    c.sim.inner_skin = 0.03;
     c.sim.drag = 0.001;
     c.sim.max_overlap_ratio = 0.15;
     c.sim.finite_check_interval = 50;
@@ -269,6 +278,7 @@ TEST(Checkpoint, EveryConfigurationFieldRoundTripsThroughTheRunFile) {
     EXPECT_EQ(r.sim.contact.torque_arm, ct.torque_arm);
     EXPECT_EQ(r.sim.dt, c.sim.dt);
     EXPECT_EQ(r.sim.skin, c.sim.skin);
+    EXPECT_EQ(r.sim.inner_skin, c.sim.inner_skin);
     EXPECT_EQ(r.sim.drag, c.sim.drag);
     EXPECT_EQ(r.sim.max_overlap_ratio, c.sim.max_overlap_ratio);
     EXPECT_EQ(r.sim.finite_check_interval, c.sim.finite_check_interval);
@@ -301,7 +311,7 @@ TEST(Checkpoint, EveryConfigurationFieldRoundTripsThroughTheRunFile) {
     EXPECT_EQ(r.runaway_width_factor, c.runaway_width_factor);
     EXPECT_EQ(r.runaway_stretch, c.runaway_stretch);
     EXPECT_EQ(r.preset, c.preset);
-    EXPECT_EQ(sizeof(RunConfig), 368u) << "RunConfig changed: serialise the new field and add it "
+    EXPECT_EQ(sizeof(RunConfig), 376u) << "RunConfig changed: serialise the new field and add it "
                                           "to this test";
 }
 

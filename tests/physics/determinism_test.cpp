@@ -22,10 +22,12 @@ struct Snapshot {
 };
 
 Snapshot run_sheared(std::uint64_t seed, int threads, ForceKernel kernel = ForceKernel::compact,
-                     double mu_s = 0.5, bool potential_energy = true) {
+                     double mu_s = 0.5, bool potential_energy = true, double inner_skin = 0.0,
+                     long* inner_filters = nullptr) {
     omp_set_num_threads(threads);
     SimulationParams params;
     params.contact.mu_s = mu_s;
+    params.inner_skin = inner_skin;
     // Above kMinParallelItems, so that every loop really runs on `threads` threads.
     auto sim = flowarrest::testing::make_dense(1500, 0.61, seed, params, 1500);
     sim->set_force_kernel(kernel);
@@ -42,8 +44,12 @@ Snapshot run_sheared(std::uint64_t seed, int threads, ForceKernel kernel = Force
                  sim->cell().h(),
                  sim->force_sums().virial,
                  sim->force_sums().potential_energy};
-    for (const auto& sp : sim->springs())
+    // Springs by listed pair, so that runs with and without the inner list compare.
+    const SimulationState state = sim->state();
+    for (const auto& sp : state.springs)
         out.springs.push_back(sp.xi);
+    if (inner_filters)
+        *inner_filters = sim->inner_filters();
     omp_set_num_threads(omp_get_num_procs());
     return out;
 }
@@ -97,6 +103,26 @@ TEST(Determinism, CompactKernelGivesTheReferenceKernelsBits) {
     }
 }
 
+// Issue 11: the inner list (forces over the listed pairs within R_i + R_j + inner_skin,
+// refiltered as they move) changes no bit: every contact is in it, in the full list's order.
+// Sheared dense packing, friction on and off, both kernels' paths on one and two threads.
+TEST(Determinism, InnerListGivesTheFullListsBits) {
+    for (const double mu_s : {0.5, 0.0}) {
+        for (const int threads : {1, 2}) {
+            for (const ForceKernel kernel : {ForceKernel::compact, ForceKernel::reference}) {
+                SCOPED_TRACE("mu_s " + std::to_string(mu_s) + ", threads " +
+                             std::to_string(threads) + ", kernel " +
+                             (kernel == ForceKernel::compact ? "compact" : "reference"));
+                const Snapshot full = run_sheared(56, threads, kernel, mu_s);
+                long filters = 0;
+                const Snapshot inner = run_sheared(56, threads, kernel, mu_s, true, 0.02, &filters);
+                expect_identical(full, inner);
+                EXPECT_GT(filters, 5); // refiltered between rebuilds, not only at them
+            }
+        }
+    }
+}
+
 // The default (mixed) cell from the dilute start: L has volume and shear entries in one row,
 // where the affine term's order of operations matters (Eigen's product fused it on FMA
 // targets and the compact kernel did not: this test caught it, the sheared one above could
@@ -106,9 +132,10 @@ TEST(Determinism, CompactKernelGivesTheReferenceKernelsBitsInTheDefaultCell) {
         Particles particles;
         long steps, contacts;
     };
-    auto run_with = [](ForceKernel kernel) {
+    auto run_with = [](ForceKernel kernel, double inner_skin = 0.0) {
         RunConfig c;
         c.n = 300;
+        c.sim.inner_skin = inner_skin;
         c.sim.contact.mu_s = 1.0;
         c.tau_a = 2e-5;
         c.t_max = 200.0;
@@ -122,7 +149,11 @@ TEST(Determinism, CompactKernelGivesTheReferenceKernelsBitsInTheDefaultCell) {
     omp_set_num_threads(1);
     const End reference = run_with(ForceKernel::reference);
     const End compact = run_with(ForceKernel::compact);
+    const End inner = run_with(ForceKernel::compact, 0.02); // the collapse: fast refilterings
     omp_set_num_threads(omp_get_num_procs());
+    EXPECT_TRUE(bit_identical(reference.particles.u, inner.particles.u));
+    EXPECT_TRUE(bit_identical(reference.particles.s, inner.particles.s));
+    EXPECT_TRUE(bit_identical(reference.particles.omega, inner.particles.omega));
     ASSERT_EQ(reference.steps, 10000);
     EXPECT_TRUE(bit_identical(reference.particles.u, compact.particles.u));
     EXPECT_TRUE(bit_identical(reference.particles.omega, compact.particles.omega));

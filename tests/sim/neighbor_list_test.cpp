@@ -52,6 +52,58 @@ TEST(NeighborList, ListsExactlyThePairsWithinRangeInASkewedCell) {
     EXPECT_GT(expected.size(), 100u); // the scene is dense enough to test something
 }
 
+// The inner list is the subsequence of the full one within R_i + R_j + inner_skin, in its
+// order, and inner_to_full names each pair's place in the full list.
+TEST(NeighborList, InnerListIsTheFullListsPairsWithinTheInnerSkinInOrder) {
+    auto gas = flowarrest::testing::make_gas(400, 0.3, 23, 0.0);
+    Mat3 h = gas.cell.h();
+    h(0, 1) = 0.3 * h(0, 0);
+    const Cell cell(h);
+    const double skin = 0.3, inner_skin = 0.05;
+    NeighborList list(skin, inner_skin);
+    ASSERT_TRUE(list.two_level());
+    const auto s = wrapped(gas.particles.s);
+    list.build(s, gas.particles.radius, cell);
+    const PairList& full = list.pairs();
+    const PairList& inner = list.force_pairs();
+    const auto& to_full = list.inner_to_full();
+    ASSERT_EQ(to_full.size(), inner.size());
+    std::set<std::pair<int, int>> expected;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        for (std::size_t j = i + 1; j < s.size(); ++j) {
+            const double range =
+                gas.particles.radius[i] + gas.particles.radius[j] + inner_skin;
+            if (cell.minimum_image(s[i], s[j]).norm() < range)
+                expected.insert({static_cast<int>(i), static_cast<int>(j)});
+        }
+    EXPECT_EQ(listed(inner), expected);
+    EXPECT_GT(expected.size(), 50u);
+    EXPECT_LT(inner.size(), full.size());
+    for (std::size_t i = 0; i < s.size(); ++i)
+        for (auto q = inner.row_start[i]; q < inner.row_start[i + 1]; ++q) {
+            const auto p = static_cast<std::size_t>(to_full[static_cast<std::size_t>(q)]);
+            EXPECT_GE(static_cast<std::int32_t>(p), full.row_start[i]); // same row
+            EXPECT_LT(static_cast<std::int32_t>(p), full.row_start[i + 1]);
+            EXPECT_EQ(full.j[p], inner.j[static_cast<std::size_t>(q)]);
+            EXPECT_EQ(full.image[p], inner.image[static_cast<std::size_t>(q)]);
+            if (q > inner.row_start[i]) { // increasing: the full list's order
+                EXPECT_GT(p, static_cast<std::size_t>(to_full[static_cast<std::size_t>(q) - 1]));
+            }
+        }
+    // Its displacement test uses the inner skin: a move of 0.03 (2 x 0.03 > 0.05) passes it
+    // and not the full list's (0.3).
+    std::vector<Vec3> moved = s;
+    moved[5] += cell.to_scaled(Vec3(0.03, 0.0, 0.0));
+    const auto inner_test = list.inner_displacement_test(moved.size(), cell.h());
+    const auto full_test = list.displacement_test(moved.size(), cell.h());
+    ASSERT_FALSE(inner_test.rebuild_now);
+    ASSERT_FALSE(full_test.rebuild_now);
+    const Vec3 d = cell.h() * (moved[5] - s[5]);
+    EXPECT_GT(d.squaredNorm(), inner_test.limit_sq);
+    EXPECT_LT(d.squaredNorm(), full_test.limit_sq);
+    EXPECT_TRUE(NeighborList(skin).inner_displacement_test(moved.size(), cell.h()).rebuild_now);
+}
+
 TEST(NeighborList, ImagesReproduceTheMinimumImageVector) {
     auto gas = flowarrest::testing::make_gas(300, 0.3, 22, 0.0);
     const auto s = wrapped(gas.particles.s);

@@ -49,6 +49,11 @@ TEST(Simulation, InvalidParametersNameTheParameterAndValue) {
     p = {};
     p.skin = std::numeric_limits<double>::infinity();
     EXPECT_NE(config_error_of(p).find("skin"), std::string::npos);
+    p = {};
+    p.inner_skin = -0.01;
+    EXPECT_NE(config_error_of(p).find("inner_skin must be >= 0 (got -0.01"), std::string::npos);
+    p.inner_skin = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_NE(config_error_of(p).find("inner_skin"), std::string::npos);
     EXPECT_EQ(config_error_of(SimulationParams{}), "");
 }
 
