@@ -7,6 +7,8 @@
 # The two builds may follow different trajectories (their last bits differ: docs/performance.md),
 # so a run's cost is compared per step: wall_s / steps from the record, medians over repeats.
 # Also prints the peak resident memory of each run (GNU time), for memory per particle.
+# OLD_OPTIONS / NEW_OPTIONS (environment) add simulate options to one side, e.g. one build
+# against itself without and with a feature: OLD_OPTIONS="--inner-skin 0".
 # Usage: bash bench/workload_ab.sh OLD_BIN NEW_BIN [REPEATS]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -25,9 +27,10 @@ for w in laptop n1e4; do
     for r in $(seq 1 "$repeats"); do
         for v in old new; do
             bin=$old
-            [ "$v" = new ] && bin=$new
+            extra=${OLD_OPTIONS:-}
+            if [ "$v" = new ]; then bin=$new; extra=${NEW_OPTIONS:-}; fi
             # shellcheck disable=SC2086
-            /usr/bin/time -f '%M' -o "$tmp/mem" "$bin/simulate" ${args[$w]} > "$tmp/rec"
+            /usr/bin/time -f '%M' -o "$tmp/mem" "$bin/simulate" ${args[$w]} $extra > "$tmp/rec"
             awk -F'\t' '{print $12, $13, 1e6 * $13 / $12}' "$tmp/rec" >> "$tmp/$v"
             cat "$tmp/mem" >> "$tmp/$v.mem"
         done
