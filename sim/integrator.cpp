@@ -103,6 +103,16 @@ kick_one(double* __restrict u, double* __restrict omega, const double* __restric
 // reference could alias the stores, which kept GCC from vectorising: "no vectype"). Never
 // inlined: inlined into its caller, the parameters' __restrict and copies are lost and the
 // loop runs scalar again (measured: integration 0.23 s against 0.095 s at N = 1e3).
+// |h (s - s_ref)|^2 for one particle, in the kernels' component form.
+[[gnu::always_inline]] inline double displacement_sq(const Matrix9& h, double sx, double sy,
+                                                     double sz, const double* s_ref) {
+    const double dx = sx - s_ref[0], dy = sy - s_ref[1], dz = sz - s_ref[2];
+    const double rx = h.a00 * dx + h.a01 * dy + h.a02 * dz;
+    const double ry = h.a10 * dx + h.a11 * dy + h.a12 * dz;
+    const double rz = h.a20 * dx + h.a21 * dy + h.a22 * dz;
+    return rx * rx + ry * ry + rz * rz;
+}
+
 // Checks: 0 none, 1 the full list's test (against s0), 2 also the inner list's (against s1).
 // Returns bit 0 when the full list's limit was passed, bit 1 when the inner list's was.
 template <bool Affine, bool Rotate, int Checks>
@@ -131,20 +141,10 @@ template <bool Affine, bool Rotate, int Checks>
         x[k] = h.a00 * sx + h.a01 * sy + h.a02 * sz;
         x[k + 1] = h.a10 * sx + h.a11 * sy + h.a12 * sz;
         x[k + 2] = h.a20 * sx + h.a21 * sy + h.a22 * sz;
-        if constexpr (Checks >= 1) {
-            const double dx = sx - s0[k], dy = sy - s0[k + 1], dz = sz - s0[k + 2];
-            const double rx = h.a00 * dx + h.a01 * dy + h.a02 * dz;
-            const double ry = h.a10 * dx + h.a11 * dy + h.a12 * dz;
-            const double rz = h.a20 * dx + h.a21 * dy + h.a22 * dz;
-            exceeded |= (rx * rx + ry * ry + rz * rz > limit_sq) ? 1 : 0;
-        }
-        if constexpr (Checks >= 2) {
-            const double dx = sx - s1[k], dy = sy - s1[k + 1], dz = sz - s1[k + 2];
-            const double rx = h.a00 * dx + h.a01 * dy + h.a02 * dz;
-            const double ry = h.a10 * dx + h.a11 * dy + h.a12 * dz;
-            const double rz = h.a20 * dx + h.a21 * dy + h.a22 * dz;
-            inner_exceeded |= (rx * rx + ry * ry + rz * rz > inner_limit_sq) ? 1 : 0;
-        }
+        if constexpr (Checks >= 1)
+            exceeded |= displacement_sq(h, sx, sy, sz, s0 + k) > limit_sq ? 1 : 0;
+        if constexpr (Checks >= 2)
+            inner_exceeded |= displacement_sq(h, sx, sy, sz, s1 + k) > inner_limit_sq ? 1 : 0;
     }
     return exceeded | (inner_exceeded << 1);
 }
