@@ -4,6 +4,7 @@
 # via OMP_NUM_THREADS and `-sf omp` when threads > 1) and bench_core (compact kernel) run
 # alternately REPEATS times. Prints medians in millions of particle-steps per second and
 # their ratio. LAMMPS' rate is N * nrun / (the Loop time of the timed run).
+# BENCH_OPTIONS (environment) adds bench_core options (e.g. "--inner-skin 0": one list).
 # Usage: LMP=/path/to/lmp bash bench/lammps_ab.sh [REPEATS] [CELLS...]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -33,7 +34,9 @@ for cell in "${cells[@]}"; do
             -var mu "$mu" -var nrun "$nrun" -log shear.log -screen none
         loop=$(grep '^Loop time' shear.log | tail -1 | awk '{print $4}')
         awk -v n="$n" -v s="$nrun" -v t="$loop" 'BEGIN {print n * s / t}' >> lmp.rate
-        "$bin/bench_core" --n "$n" --mu-s "$mu" --threads "$threads" --steps "$nrun" 2> /dev/null |
+        # shellcheck disable=SC2086 # a word list
+        "$bin/bench_core" --n "$n" --mu-s "$mu" --threads "$threads" --steps "$nrun" \
+            ${BENCH_OPTIONS:-} 2> /dev/null |
             tail -1 | cut -f6 >> fa.rate
     done
     a=$(median < lmp.rate)
