@@ -4,10 +4,13 @@
 # small and the large N, and the growth m(large) - m(small) with its standard error
 # (sqrt(se_small^2 + se_large^2)) and its size in standard errors. Above mu_c an arrest is a
 # finite-size fluctuation, so t_c grows with N; below it, it does not.
-# Usage: bash bench/size_test.sh SMALL.tsv LARGE.tsv MU_S [BIN]
+# With CONTROL (a ratio held by both files, far below mu_c), also the growth relative to the
+# control's (growth - growth_control, its se from both): what t_c does with N at every ratio
+# (the collapse from the dilute start, say) cancels, what grows only near mu_c stays.
+# Usage: bash bench/size_test.sh SMALL.tsv LARGE.tsv MU_S [BIN] [CONTROL]
 set -euo pipefail
 export LC_ALL=C # join and sort must agree on the order
-small=$1 large=$2 mu_s=$3 bin=${4:-build/bin}
+small=$1 large=$2 mu_s=$3 bin=${4:-build/bin} control=${5:-}
 [ -r "$small" ] || { echo "size_test.sh: cannot read $small" >&2; exit 2; }
 [ -r "$large" ] || { echo "size_test.sh: cannot read $large" >&2; exit 2; }
 # The records' columns by name (simulate's header), as the scripts of repro/ read them.
@@ -28,9 +31,28 @@ groups() {
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 groups "$small" | sort -k1,1 > "$tmp/small"
 groups "$large" | sort -k1,1 > "$tmp/large"
-join "$tmp/small" "$tmp/large" | sort -g |
-    awk 'BEGIN { OFS = "\t"; print "ratio", "small_arrested", "small_m", "small_se", "large_arrested",
-                 "large_m", "large_se", "growth", "growth_se", "growth_in_se" }
-         { d = $8 - $4; se = sqrt($5 * $5 + $9 * $9)
-           printf "%s\t%d/%d\t%.3f\t%.3f\t%d/%d\t%.3f\t%.3f\t%+.3f\t%.3f\t%+.1f\n",
-                  $1, $3, $2, $4, $5, $7, $6, $8, $9, d, se, (se > 0 ? d / se : 0) }'
+join "$tmp/small" "$tmp/large" | sort -g > "$tmp/joined"
+if [ -n "$control" ] && ! awk -v c="$control" '($1 - c)^2 < 1e-18 { found = 1 } END { exit !found }' "$tmp/joined"; then
+    echo "size_test.sh: control ratio $control is not held by both files" >&2
+    exit 2
+fi
+awk -v c="$control" '
+    { d[NR] = $8 - $4; se[NR] = sqrt($5 * $5 + $9 * $9); line[NR] = $0
+      if (c != "" && ($1 - c)^2 < 1e-18) { dc = d[NR]; sec = se[NR] } }
+    END {
+        OFS = "\t"
+        printf "ratio\tsmall_arrested\tsmall_m\tsmall_se\tlarge_arrested\tlarge_m\tlarge_se\tgrowth\tgrowth_se\tgrowth_in_se"
+        if (c != "") printf "\tvs_control\tvs_control_se\tvs_control_in_se"
+        printf "\n"
+        for (k = 1; k <= NR; k++) {
+            split(line[k], f, " ")
+            printf "%s\t%d/%d\t%.3f\t%.3f\t%d/%d\t%.3f\t%.3f\t%+.3f\t%.3f\t%+.1f", f[1], f[3], f[2],
+                   f[4], f[5], f[7], f[6], f[8], f[9], d[k], se[k], (se[k] > 0 ? d[k] / se[k] : 0)
+            if (c != "") {
+                r = d[k] - dc; rs = sqrt(se[k]^2 + sec^2)
+                if ((f[1] - c)^2 < 1e-18) printf "\t--\t--\t--"
+                else printf "\t%+.3f\t%.3f\t%+.1f", r, rs, (rs > 0 ? r / rs : 0)
+            }
+            printf "\n"
+        }
+    }' "$tmp/joined"
