@@ -14,6 +14,26 @@
 
 namespace flowarrest::sim {
 
+namespace {
+
+// The inner list's springs at their places in the full list (zero elsewhere), and back.
+void springs_to_full(const std::vector<TangentialSpring>& inner,
+                     const std::vector<std::int32_t>& to_full, std::size_t full_size,
+                     std::vector<TangentialSpring>& by_full) {
+    by_full.assign(full_size, TangentialSpring{});
+    for (std::size_t q = 0; q < to_full.size(); ++q)
+        by_full[static_cast<std::size_t>(to_full[q])] = inner[q];
+}
+void springs_from_full(const std::vector<TangentialSpring>& by_full,
+                       const std::vector<std::int32_t>& to_full,
+                       std::vector<TangentialSpring>& inner) {
+    inner.resize(to_full.size());
+    for (std::size_t q = 0; q < to_full.size(); ++q)
+        inner[q] = by_full[static_cast<std::size_t>(to_full[q])];
+}
+
+} // namespace
+
 std::vector<std::string> SimulationParams::validate() const {
     auto problems = contact.validate();
     if (!(std::isfinite(dt) && dt > 0.0))
@@ -68,24 +88,16 @@ Simulation::Simulation(const SimulationState& st, const SimulationParams& params
         // Filtered now rather than when the saved run last did: the forces do not depend on it.
         springs_by_full_.swap(springs_);
         neighbors_.filter_inner(particles_.s, particles_.radius, cell_);
-        if (params_.contact.frictional()) {
-            const auto& to_full = neighbors_.inner_to_full();
-            springs_.resize(to_full.size());
-            for (std::size_t q = 0; q < to_full.size(); ++q)
-                springs_[q] = springs_by_full_[static_cast<std::size_t>(to_full[q])];
-        }
+        if (params_.contact.frictional())
+            springs_from_full(springs_by_full_, neighbors_.inner_to_full(), springs_);
     }
 }
 
 SimulationState Simulation::state() const {
     // Springs parallel to the full list, so that a state does not depend on the inner one.
     std::vector<TangentialSpring> springs = springs_;
-    if (neighbors_.two_level() && !springs_.empty()) {
-        springs.assign(neighbors_.pairs().size(), TangentialSpring{});
-        const auto& to_full = neighbors_.inner_to_full();
-        for (std::size_t q = 0; q < to_full.size(); ++q)
-            springs[static_cast<std::size_t>(to_full[q])] = springs_[q];
-    }
+    if (neighbors_.two_level() && !springs_.empty())
+        springs_to_full(springs_, neighbors_.inner_to_full(), neighbors_.pairs().size(), springs);
     return {particles_,         ids_,    last_sort_step_, cell_.h(), cell_.velocity_gradient(),
             neighbors_.state(), springs, sums_,           step_,     rebuilds_,
             reductions_};
@@ -163,19 +175,12 @@ void Simulation::refilter_inner_list() {
     // The springs go through the full list's indices: the pairs that stay keep theirs, new
     // ones start at zero (they did not touch: the old inner list held every contact).
     const bool carry = params_.contact.frictional();
-    if (carry) {
-        springs_by_full_.assign(neighbors_.pairs().size(), TangentialSpring{});
-        const auto& to_full = neighbors_.inner_to_full();
-        for (std::size_t q = 0; q < to_full.size(); ++q)
-            springs_by_full_[static_cast<std::size_t>(to_full[q])] = springs_[q];
-    }
+    if (carry)
+        springs_to_full(springs_, neighbors_.inner_to_full(), neighbors_.pairs().size(),
+                        springs_by_full_);
     neighbors_.filter_inner(particles_.s, particles_.radius, cell_);
-    if (carry) {
-        const auto& to_full = neighbors_.inner_to_full();
-        springs_.resize(to_full.size());
-        for (std::size_t q = 0; q < to_full.size(); ++q)
-            springs_[q] = springs_by_full_[static_cast<std::size_t>(to_full[q])];
-    }
+    if (carry)
+        springs_from_full(springs_by_full_, neighbors_.inner_to_full(), springs_);
     ++inner_filters_;
 }
 
