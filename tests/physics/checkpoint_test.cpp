@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 #include <type_traits>
 
 using namespace flowarrest::sim;
@@ -50,7 +51,10 @@ void expect_bit_identical_resume(const RunConfig& config) {
     long checks = 0;
     first.advance([&] { return ++checks == 13; }, 1000); // pause at step 13000
     ASSERT_FALSE(first.finished());
-    const auto path = std::filesystem::temp_directory_path() / "flowarrest_checkpoint_test.h5";
+    // One file per test: ctest runs the tests of this binary side by side.
+    const auto path = std::filesystem::temp_directory_path() /
+                      (std::string("flowarrest_checkpoint_test_") +
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".h5");
     write_run_file(path.string(), first, {{"note", "test"}}, "test");
     const SavedRun saved = read_checkpoint(path.string());
     std::filesystem::remove(path);
