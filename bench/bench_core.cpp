@@ -23,6 +23,7 @@
 #include <cstring>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 using namespace flowarrest::sim;
@@ -38,7 +39,7 @@ struct Options {
     unsigned long seed = 1;
     std::string driver = "prescribed"; // or "stress": Parrinello-Rahman at the measured stress
     std::string kernel = "compact";    // or "reference" (the one-pass kernel, same bits)
-    double inner_skin = -1.0;          // -1: the library's default (SimulationParams)
+    std::optional<double> inner_skin;  // unset: the library's default (SimulationParams)
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -87,9 +88,9 @@ Options parse(int argc, char** argv) {
         usage_error("--driver must be prescribed or stress (got " + o.driver + ")");
     if (o.kernel != "compact" && o.kernel != "reference")
         usage_error("--kernel must be compact or reference (got " + o.kernel + ")");
-    if (o.inner_skin != -1.0 && !(o.inner_skin >= 0.0))
+    if (o.inner_skin && !(*o.inner_skin >= 0.0))
         usage_error("--inner-skin must be >= 0 (0 or >= the scene's skin 0.2: one list; got " +
-                    std::to_string(o.inner_skin) + ")");
+                    std::to_string(*o.inner_skin) + ")");
     return o;
 }
 

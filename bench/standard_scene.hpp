@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 
 namespace flowarrest::bench {
 
@@ -32,7 +33,7 @@ inline std::unique_ptr<sim::Simulation> prepare_standard_scene(long n, double mu
                                                                unsigned long seed,
                                                                sim::ForceKernel kernel,
                                                                double erate = 1e-3,
-                                                               double inner_skin = -1.0) {
+                                                               std::optional<double> inner_skin = {}) {
     using namespace flowarrest::sim;
     Particles particles = make_polydisperse({n, 0.1, 1.0}, seed);
     const double phi_insert = 0.10, phi_dense = 0.600;
@@ -40,8 +41,8 @@ inline std::unique_ptr<sim::Simulation> prepare_standard_scene(long n, double mu
     random_insertion(particles, cell, seed + 1);
 
     SimulationParams params = standard_scene_params();
-    if (inner_skin >= 0.0) // else the library's default
-        params.inner_skin = inner_skin;
+    if (inner_skin) // else the library's default
+        params.inner_skin = *inner_skin;
     // Affine compression phi 0.10 -> 0.600 in 10000 steps: ln(V0/V1) = 3 rate T.
     const long compress_steps = 10000;
     const double rate = std::log(phi_dense / phi_insert) / (3.0 * compress_steps * params.dt);

@@ -22,7 +22,8 @@ struct Snapshot {
 };
 
 Snapshot run_sheared(std::uint64_t seed, int threads, ForceKernel kernel = ForceKernel::compact,
-                     double mu_s = 0.5, bool potential_energy = true, double inner_skin = 0.0,
+                     double mu_s = 0.5, bool potential_energy = true,
+                     double inner_skin = SimulationParams{}.inner_skin,
                      long* inner_filters = nullptr) {
     omp_set_num_threads(threads);
     SimulationParams params;
@@ -113,7 +114,7 @@ TEST(Determinism, InnerListGivesTheFullListsBits) {
                 SCOPED_TRACE("mu_s " + std::to_string(mu_s) + ", threads " +
                              std::to_string(threads) + ", kernel " +
                              (kernel == ForceKernel::compact ? "compact" : "reference"));
-                const Snapshot full = run_sheared(56, threads, kernel, mu_s);
+                const Snapshot full = run_sheared(56, threads, kernel, mu_s, true, 0.0);
                 long filters = 0;
                 const Snapshot inner = run_sheared(56, threads, kernel, mu_s, true, 0.02, &filters);
                 expect_identical(full, inner);
@@ -132,7 +133,7 @@ TEST(Determinism, CompactKernelGivesTheReferenceKernelsBitsInTheDefaultCell) {
         Particles particles;
         long steps, contacts;
     };
-    auto run_with = [](ForceKernel kernel, double inner_skin = 0.0) {
+    auto run_with = [](ForceKernel kernel, double inner_skin = SimulationParams{}.inner_skin) {
         RunConfig c;
         c.n = 300;
         c.sim.inner_skin = inner_skin;
@@ -149,11 +150,12 @@ TEST(Determinism, CompactKernelGivesTheReferenceKernelsBitsInTheDefaultCell) {
     omp_set_num_threads(1);
     const End reference = run_with(ForceKernel::reference);
     const End compact = run_with(ForceKernel::compact);
-    const End inner = run_with(ForceKernel::compact, 0.02); // the collapse: fast refilterings
+    // One list against the default inner one, through the collapse (fast refilterings).
+    const End one_list = run_with(ForceKernel::compact, 0.0);
     omp_set_num_threads(omp_get_num_procs());
-    EXPECT_TRUE(bit_identical(reference.particles.u, inner.particles.u));
-    EXPECT_TRUE(bit_identical(reference.particles.s, inner.particles.s));
-    EXPECT_TRUE(bit_identical(reference.particles.omega, inner.particles.omega));
+    EXPECT_TRUE(bit_identical(reference.particles.u, one_list.particles.u));
+    EXPECT_TRUE(bit_identical(reference.particles.s, one_list.particles.s));
+    EXPECT_TRUE(bit_identical(reference.particles.omega, one_list.particles.omega));
     ASSERT_EQ(reference.steps, 10000);
     EXPECT_TRUE(bit_identical(reference.particles.u, compact.particles.u));
     EXPECT_TRUE(bit_identical(reference.particles.omega, compact.particles.omega));
