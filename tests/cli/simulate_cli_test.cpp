@@ -242,9 +242,10 @@ TEST_F(SimulateCli, RecordRunFileAndSeedReproducibility) {
 
 TEST_F(SimulateCli, SigtermWritesACheckpointAndResumeFinishesTheSameRun) {
     const std::string args =
-        "--n 300 --mu-s 0.5 --tau 2e-5 --t-max 1500 --seed 21 --checkpoint-every 500 ";
+        "--n 300 --mu-s 0.5 --tau 2e-5 --t-max 3000 --seed 21 --checkpoint-every 500 ";
     const fs::path h5 = dir_ / "run.h5";
-    // Interrupted after about a second, then resumed.
+    // Interrupted after about a second, then resumed. The run takes about 2 s on this machine
+    // (1500 time units took 1.0 s after the inner list and finished before the signal).
     const std::string cmd = "sh -c '" + std::string(SIMULATE_BIN) + " " + args + "--out " +
                             h5.string() + " > /dev/null 2> " + (dir_ / "term.err").string() +
                             " & pid=$!; sleep 1; kill -TERM $pid; wait $pid; echo $? > " +
