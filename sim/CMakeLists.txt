@@ -12,6 +12,7 @@ add_library(flowarrest_sim SHARED
     observables.cpp
     preparation.cpp
     simulation.cpp
+    thread_team.cpp
     run_record.cpp
     hdf5_support.cpp
     config_io.cpp

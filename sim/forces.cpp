@@ -2,7 +2,6 @@
 
 #include "sim/parallel.hpp"
 
-#include <omp.h>
 
 #include <algorithm>
 #include <bit>
@@ -429,12 +428,11 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
                           double dt, double drag, Particles& pt, ForceScratch& scratch) {
     const std::size_t n = pt.size();
     const std::size_t block_count = scratch.block_sums.size();
-    scratch.outgoing.resize(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel
-    {
-        const int t = omp_get_thread_num();
+    const int threads = team_threads();
+    scratch.outgoing.resize(static_cast<std::size_t>(threads));
+    run_team(threads, [&](int t, int thread_count) {
         const auto [block_begin, block_end] =
-            balanced_block_range(pairs, n, block_count, t, omp_get_num_threads());
+            balanced_block_range(pairs, n, block_count, t, thread_count);
         const std::size_t own_begin = std::min(n, static_cast<std::size_t>(block_begin) * kRowBlock);
         const std::size_t own_end = std::min(n, static_cast<std::size_t>(block_end) * kRowBlock);
         for (std::size_t i = own_begin; i < own_end; ++i) {
@@ -456,7 +454,7 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
                     params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin, end, sums,
                     own_end, &outgoing);
         }
-#pragma omp barrier
+        team_barrier();
         const std::int32_t* const touch_pair = scratch.touch_pair.data();
         const std::int32_t* const touch_row = scratch.touch_row.data();
         const std::int32_t* const pair_j = pairs.j.data();
@@ -481,7 +479,7 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
         if (drag != 0.0)
             for (std::size_t i = own_begin; i < own_end; ++i)
                 pt.force[i] -= drag * pt.u[i];
-    }
+    });
 }
 
 } // namespace
@@ -499,7 +497,7 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
     const ImageShifts shifts(cell.h());
     const Mat3& L = cell.velocity_gradient();
     const bool parallel =
-        static_cast<std::int64_t>(n) >= kMinParallelItems && omp_get_max_threads() > 1;
+        static_cast<std::int64_t>(n) >= kMinParallelItems && team_threads() > 1;
     if (scratch.kernel == ForceKernel::compact) {
         scratch.touch_pair.resize(n_pairs);
         scratch.touch_row.resize(n_pairs);
@@ -547,8 +545,7 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
             scratch.pair_torque_i.resize(n_pairs, Vec3::Zero());
             scratch.pair_torque_j.resize(n_pairs, Vec3::Zero());
         }
-#pragma omp parallel
-        {
+        run_team(team_threads(), [&](int thread, int thread_count) {
             // Each thread takes a contiguous range of blocks holding an equal share of the
             // pairs, not of the rows: pairs are stored with their lower index, and in the
             // spatial order the first rows own the pairs across the periodic boundary, so equal
@@ -557,8 +554,7 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
             // same core (interleaved blocks, schedule(dynamic), were 35% slower). Each block's
             // results and the order of their reduction do not depend on who computes them.
             const auto [block_begin, block_end] =
-                balanced_block_range(pairs, n, block_count, omp_get_thread_num(),
-                                     omp_get_num_threads());
+                balanced_block_range(pairs, n, block_count, thread, thread_count);
             for (std::int64_t b = block_begin; b < block_end; ++b) {
                 const auto begin = static_cast<std::size_t>(b) * kRowBlock;
                 const auto end = std::min(n, begin + kRowBlock);
@@ -570,12 +566,13 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
                     pair_forces_for_rows<false, false>(scratch.kernel, params, L, shifts, pairs, springs, dt, pt,
                                                        pt, scratch, begin, end, sums);
             }
-#pragma omp barrier // every pair result is stored before any particle gathers
+            team_barrier(); // every pair result is stored before any particle gathers
             // Gather in the scatter's order: first the pairs where i is j (by pair index), then
             // i's own row. Each particle gets the same sum, bit for bit, as on one thread.
-#pragma omp for schedule(static)
-            for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
-                const auto i = static_cast<std::size_t>(ii);
+            const auto [gather_begin, gather_end] =
+                team_block(static_cast<std::int64_t>(n), thread, thread_count);
+            for (auto i = static_cast<std::size_t>(gather_begin);
+                 i < static_cast<std::size_t>(gather_end); ++i) {
                 Vec3 f = Vec3::Zero();
                 Vec3 t = Vec3::Zero();
                 for (auto q = pairs.col_start[i]; q < pairs.col_start[i + 1]; ++q) {
@@ -595,7 +592,7 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
                 pt.force[i] = f;
                 pt.torque[i] = t;
             }
-        }
+        });
     }
 
     ForceSums total;
@@ -613,9 +610,8 @@ std::vector<TangentialSpring> carry_springs(const PairList& old_pairs,
         return springs;
     const bool renumbered = !new_to_old.empty();
     const auto n = static_cast<std::int64_t>(new_pairs.particle_count());
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-    for (std::int64_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
+    for_blocks(n, [&](std::int64_t begin, std::int64_t end) {
+    for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
         for (auto p = static_cast<std::size_t>(new_pairs.row_start[i]);
              p < static_cast<std::size_t>(new_pairs.row_start[i + 1]); ++p) {
             std::int32_t a = static_cast<std::int32_t>(i);
@@ -632,6 +628,7 @@ std::vector<TangentialSpring> carry_springs(const PairList& old_pairs,
                 springs[p].xi = sign * old_springs[static_cast<std::size_t>(q)].xi;
         }
     }
+    });
     return springs;
 }
 

@@ -5,8 +5,7 @@
 #include "sim/observables.hpp"
 #include "sim/parallel.hpp"
 
-#include <omp.h>
-
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <type_traits>
@@ -37,13 +36,12 @@ void drift(Particles& p, Cell& cell, double dt, long step) {
         cell.set_h(plan.h_new);
     const Mat3 h = cell.h();
     const Mat3 step_map = dt * plan.h_mid_inv;
-    const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-    for (std::int64_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        p.s[i] += step_map * p.u[i];
-        p.x[i] = h * p.s[i];
-    }
+    for_blocks(static_cast<std::int64_t>(p.size()), [&](std::int64_t begin, std::int64_t end) {
+        for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
+            p.s[i] += step_map * p.u[i];
+            p.x[i] = h * p.s[i];
+        }
+    });
 }
 
 namespace {
@@ -150,22 +148,18 @@ template <bool Affine, bool Rotate, int Checks>
 }
 
 // f(begin, end) over [0, n): one call on one thread below kMinParallelItems (or with one
-// thread), else one static block of particles per thread, f called from a plain loop (an
-// OpenMP pragma on the loop itself kept GCC from taking the vectorised path inside the
-// outlined function: measured scalar). Each particle's update is independent, so the result
-// does not depend on the thread count. Returns the bitwise or of what the calls returned.
+// thread), else one static block of particles per thread of the team, f called from a plain
+// loop (an OpenMP pragma on the loop itself kept GCC from taking the vectorised path inside
+// the outlined function: measured scalar). Each particle's update is independent, so the
+// result does not depend on the thread count. Returns the bitwise or of what the calls
+// returned.
 template <class RangeFunction>
 int in_thread_blocks(std::int64_t n, RangeFunction f) {
-    if (n < kMinParallelItems || omp_get_max_threads() == 1)
-        return static_cast<int>(f(std::int64_t{0}, n));
-    int any = 0;
-#pragma omp parallel reduction(| : any)
-    {
-        const auto t = static_cast<std::int64_t>(omp_get_thread_num());
-        const auto threads = static_cast<std::int64_t>(omp_get_num_threads());
-        any |= static_cast<int>(f(n * t / threads, n * (t + 1) / threads));
-    }
-    return any;
+    std::atomic<int> any{0};
+    for_blocks(n, [&](std::int64_t begin, std::int64_t end) {
+        any.fetch_or(static_cast<int>(f(begin, end)), std::memory_order_relaxed);
+    });
+    return any.load(std::memory_order_relaxed);
 }
 
 // Calls f with the two flags as compile-time constants (std::bool_constant), so that each
@@ -296,7 +290,7 @@ Mat3 kick_particles_and_kinetic_sum(Particles& p, const Mat3& L, double dt, bool
         kick_particles(p, L, dt, rotate);
         return Mat3::Zero();
     }
-    if (n >= kMinParallelItems && omp_get_max_threads() > 1) {
+    if (n >= kMinParallelItems && team_threads() > 1) {
         // Several threads kick; the sum stays in particle order (deterministic for any
         // thread count), so it is a second pass.
         kick_particles(p, L, dt, rotate);
@@ -313,12 +307,10 @@ Mat3 kick_particles_and_kinetic_sum(Particles& p, const Mat3& L, double dt, bool
 
 void update_real_positions(Particles& p, const Cell& cell) {
     const Mat3 h = cell.h();
-    const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-    for (std::int64_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        p.x[i] = h * p.s[i];
-    }
+    for_blocks(static_cast<std::int64_t>(p.size()), [&](std::int64_t begin, std::int64_t end) {
+        for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i)
+            p.x[i] = h * p.s[i];
+    });
 }
 
 } // namespace flowarrest::sim

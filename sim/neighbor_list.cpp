@@ -4,9 +4,8 @@
 
 #include "sim/parallel.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <sstream>
 
@@ -123,14 +122,13 @@ void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& 
     const Mat3& h = cell.h();
     // Each chunk lists a contiguous range of rows; concatenating the chunks in order gives
     // the same list for any thread count.
-    const int thread_count = omp_get_max_threads();
+    const int thread_count = team_threads();
     std::vector<std::vector<std::int32_t>> local_j(static_cast<std::size_t>(thread_count));
     std::vector<std::vector<std::uint8_t>> local_image(static_cast<std::size_t>(thread_count));
     pairs_.row_start.assign(n + 1, 0);
 
-#pragma omp parallel for schedule(dynamic,                                                         \
-                                  1) if (static_cast <std::int64_t>(n) >= kMinParallelItems)
-    for (int t = 0; t < thread_count; ++t) {
+    // One chunk per team thread; alone (a busy team), one thread lists every chunk in turn.
+    const auto list_chunk = [&](int t) {
         const std::size_t begin =
             n * static_cast<std::size_t>(t) / static_cast<std::size_t>(thread_count);
         const std::size_t end =
@@ -170,7 +168,12 @@ void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& 
                     }
             pairs_.row_start[i + 1] = static_cast<std::int32_t>(my_j.size());
         }
-    }
+    };
+    run_team(static_cast<std::int64_t>(n) >= kMinParallelItems ? thread_count : 1,
+             [&](int t, int threads) {
+                 for (int chunk = t; chunk < thread_count; chunk += threads)
+                     list_chunk(chunk);
+             });
     // Row counts were stored thread-locally relative to each thread's range; make them global.
     pairs_.j.clear();
     pairs_.image.clear();
@@ -291,14 +294,15 @@ bool NeighborList::needs_rebuild(const std::vector<Vec3>& s, const Cell& cell) c
     const Mat3& h = cell.h();
     const double limit_sq = test.limit_sq;
     const auto n = static_cast<std::int64_t>(s.size());
-    int exceeded = 0;
-#pragma omp parallel for reduction(| : exceeded) schedule(static) if (n >= kMinParallelItems)
-    for (std::int64_t i = 0; i < n; ++i) {
-        const auto k = static_cast<std::size_t>(i);
-        if ((h * (s[k] - s_at_build_[k])).squaredNorm() > limit_sq)
-            exceeded |= 1;
-    }
-    return exceeded != 0;
+    std::atomic<bool> exceeded{false};
+    for_blocks(n, [&](std::int64_t begin, std::int64_t end) {
+        bool any = false;
+        for (auto k = static_cast<std::size_t>(begin); k < static_cast<std::size_t>(end); ++k)
+            any |= (h * (s[k] - s_at_build_[k])).squaredNorm() > limit_sq;
+        if (any)
+            exceeded.store(true, std::memory_order_relaxed);
+    });
+    return exceeded.load(std::memory_order_relaxed);
 }
 
 } // namespace flowarrest::sim

@@ -17,7 +17,7 @@ target_link_libraries(flowarrest_test_support PUBLIC flowarrest::sim
     PRIVATE flowarrest_warnings flowarrest_optimise)
 target_include_directories(flowarrest_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-foreach(t contact_model cell neighbor_list particles simulation cell_dynamics arrest integrator)
+foreach(t contact_model cell neighbor_list particles simulation cell_dynamics arrest integrator thread_team)
     flowarrest_test(${t}_test sim/${t}_test.cpp)
     target_link_libraries(${t}_test PRIVATE flowarrest_test_support)
 endforeach()
