@@ -21,3 +21,7 @@ target_link_libraries(region_probe PRIVATE flowarrest::sim OpenMP::OpenMP_CXX fl
 add_executable(mean_interval_coverage mean_interval_coverage.cpp)
 target_link_libraries(mean_interval_coverage PRIVATE flowarrest::analysis GSL::gsl
     flowarrest_warnings flowarrest_optimise)
+
+add_executable(core_to_core core_to_core.cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(core_to_core PRIVATE Threads::Threads flowarrest_warnings flowarrest_optimise)

@@ -4,6 +4,8 @@
 //   serial  one thread integrates both halves (the library's one-thread path), no region;
 //   split   two threads, one half each, inside a two-thread region;
 //   solo    one thread integrates both halves inside a two-thread region, the other waits.
+//   team_split, team_solo  the same two on the core's thread team (sim/thread_team.hpp), whose
+//           workers wait by spinning instead of in the kernel (futex).
 // and, for contrast, a plain loop of the same shape (u += c F, s += m u, x = h s, written
 // here without the library) serial and split.
 // Prints ns per particle-step of each. On an ideal two-core machine split is about half of
@@ -12,6 +14,7 @@
 #include "sim/cell.hpp"
 #include "sim/integrator.hpp"
 #include "sim/particles.hpp"
+#include "sim/thread_team.hpp"
 
 #include <omp.h>
 
@@ -77,12 +80,24 @@ int main(int argc, char** argv) {
         kick_particles_and_kinetic_sum(half[h], L, dt, true, false);
     };
     std::puts("N\tmode\tns_per_particle_step");
-    for (const std::string mode : {"serial", "split", "solo", "serial", "split", "solo"}) {
+    for (const std::string mode : {"serial", "split", "solo", "team_split", "team_solo", "serial",
+                                   "split", "solo", "team_split", "team_solo"}) {
         const double t0 = omp_get_wtime();
         for (long s = 0; s < steps; ++s) {
             if (mode == "serial") {
                 integrate(0, s);
                 integrate(1, s);
+                continue;
+            }
+            if (mode == "team_split" || mode == "team_solo") {
+                run_team(2, [&](int t, int) {
+                    if (mode == "team_split")
+                        integrate(t, s);
+                    else if (t == 0) {
+                        integrate(0, s);
+                        integrate(1, s);
+                    }
+                });
                 continue;
             }
 #pragma omp parallel num_threads(2)
