@@ -4,6 +4,7 @@
 # alike. Prints medians of particle-steps per second (millions) and the two-thread speed-up of
 # each build.
 # Usage: bash bench/threads_ab.sh OLD_BIN NEW_BIN [REPEATS] [CELLS...]   (a cell is N:mu_s)
+# Prints the cores' distance (bench/core_to_core) before and after on stderr.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 old=${1:?usage: threads_ab.sh OLD_BIN NEW_BIN [REPEATS] [CELLS...]}
@@ -14,7 +15,20 @@ cells=("$@")
 [ ${#cells[@]} -gt 0 ] || cells=(10000:0.5 10000:0.001)
 source "$root/bench/lib.sh"
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+# How far apart the two cores are right now (a virtual machine's vCPUs move between sittings,
+# and with them the two-thread figures: docs/performance.md, "Two threads without system
+# calls"): the round trip through one cache line, before and after, on stderr.
+core_distance() {
+    local probe
+    for probe in "$new/core_to_core" "$old/core_to_core"; do
+        if [ -x "$probe" ]; then
+            echo "threads_ab: $1: $("$probe" 20000 | awk -F'\t' '$1 == "round_trip_ns" {print "core-to-core round trip " $3 " ns"}')" >&2
+            return
+        fi
+    done
+}
+core_distance before
+trap 'core_distance after; rm -rf "$tmp"' EXIT
 printf 'N\tmu_s\told_1\told_2\told_speedup\tnew_1\tnew_2\tnew_speedup\tnew_over_old_2\n'
 for cell in "${cells[@]}"; do
     IFS=: read -r n mu <<< "$cell"

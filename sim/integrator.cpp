@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 namespace flowarrest::sim {
 
@@ -173,35 +174,55 @@ decltype(auto) with_flags(bool affine, bool rotate, Function f) {
     return rotate ? f(F{}, T{}) : f(F{}, F{});
 }
 
-// The second half kick with the kinetic sum (never inlined, as above).
+// Adds particle i's m u u^T to the running sum k, in the one order every path uses (no
+// reassociation: -ffp-contract=off, no -ffast-math): the same sum as kinetic_stress_sum's.
+[[gnu::always_inline]] inline void add_kinetic(double (&k)[9], double m, double ux, double uy,
+                                               double uz) {
+    const double mx = m * ux, my = m * uy, mz = m * uz;
+    k[0] += mx * ux;
+    k[1] += mx * uy;
+    k[2] += mx * uz;
+    k[3] += my * ux;
+    k[4] += my * uy;
+    k[5] += my * uz;
+    k[6] += mz * ux;
+    k[7] += mz * uy;
+    k[8] += mz * uz;
+}
+
+Mat3 to_matrix(const double (&k)[9]) {
+    Mat3 sum;
+    sum << k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7], k[8];
+    return sum;
+}
+
+// The second half kick over [begin, end) with the kinetic sum, continued from `running` (the
+// sum over the particles before begin), in particle order (never inlined, as above).
 template <bool Affine, bool Rotate>
 [[gnu::noinline]] Mat3 kick_and_sum_loop(double* __restrict u, double* __restrict omega,
                        const double* __restrict force, const double* __restrict torque,
                        const double* __restrict mass, const double* __restrict inv_mass,
-                       const double* __restrict inv_inertia, std::int64_t n, const Matrix9& E,
-                       double half_dt) {
-    double k00 = 0, k01 = 0, k02 = 0, k10 = 0, k11 = 0, k12 = 0, k20 = 0, k21 = 0, k22 = 0;
-    for (std::int64_t i = 0; i < n; ++i) {
+                       const double* __restrict inv_inertia, std::int64_t begin,
+                       std::int64_t end, const Matrix9& E, double half_dt, const Mat3& running) {
+    double k[9] = {running(0, 0), running(0, 1), running(0, 2), running(1, 0), running(1, 1),
+                   running(1, 2), running(2, 0), running(2, 1), running(2, 2)};
+    for (std::int64_t i = begin; i < end; ++i) {
         double ux, uy, uz;
         kick_one<Affine, Rotate>(u, omega, force, torque, inv_mass, inv_inertia, i, E, half_dt,
                                  ux, uy, uz);
-        // In particle order (no reassociation: -ffp-contract=off, no -ffast-math), so the
-        // same sum as kinetic_stress_sum's up to its own evaluation order.
-        const double m = mass[i];
-        const double mx = m * ux, my = m * uy, mz = m * uz;
-        k00 += mx * ux;
-        k01 += mx * uy;
-        k02 += mx * uz;
-        k10 += my * ux;
-        k11 += my * uy;
-        k12 += my * uz;
-        k20 += mz * ux;
-        k21 += mz * uy;
-        k22 += mz * uz;
+        add_kinetic(k, mass[i], ux, uy, uz);
     }
-    Mat3 sum;
-    sum << k00, k01, k02, k10, k11, k12, k20, k21, k22;
-    return sum;
+    return to_matrix(k);
+}
+
+// The kinetic sum alone over [begin, end), continued from `running`.
+[[gnu::noinline]] Mat3 kinetic_sum_loop(const double* __restrict u, const double* __restrict mass,
+                                        std::int64_t begin, std::int64_t end, const Mat3& running) {
+    double k[9] = {running(0, 0), running(0, 1), running(0, 2), running(1, 0), running(1, 1),
+                   running(1, 2), running(2, 0), running(2, 1), running(2, 2)};
+    for (std::int64_t i = begin; i < end; ++i)
+        add_kinetic(k, mass[i], u[3 * i], u[3 * i + 1], u[3 * i + 2]);
+    return to_matrix(k);
 }
 
 // The half kick alone (kick_particles), in the same form (and never inlined, as above).
@@ -290,18 +311,41 @@ Mat3 kick_particles_and_kinetic_sum(Particles& p, const Mat3& L, double dt, bool
         kick_particles(p, L, dt, rotate);
         return Mat3::Zero();
     }
-    if (n >= kMinParallelItems && team_threads() > 1) {
-        // Several threads kick; the sum stays in particle order (deterministic for any
-        // thread count), so it is a second pass.
-        kick_particles(p, L, dt, rotate);
-        return kinetic_stress_sum(p);
-    }
     const Matrix9 E(exp_upper_triangular(-L, 0.25 * dt));
+    const int threads = n >= kMinParallelItems ? team_threads() : 1;
     return with_flags(!L.isZero(0.0), rotate, [&](auto affine, auto rot) {
-        return kick_and_sum_loop<affine(), rot()>(
-            p.u.data()->data(), p.omega.data()->data(), p.force.data()->data(),
-            p.torque.data()->data(), p.mass.data(), p.inv_mass.data(), p.inv_inertia.data(), n,
-            E, 0.5 * dt);
+        double* const u = p.u.data()->data();
+        double* const omega = p.omega.data()->data();
+        const double* const force = p.force.data()->data();
+        const double* const torque = p.torque.data()->data();
+        if (threads == 1)
+            return kick_and_sum_loop<affine(), rot()>(u, omega, force, torque, p.mass.data(),
+                                                      p.inv_mass.data(), p.inv_inertia.data(),
+                                                      0, n, E, 0.5 * dt, Mat3::Zero());
+        // Several threads: each kicks its block; the sum stays in particle order (the same
+        // bits for any thread count) by passing the running sum along the threads, each adding
+        // its own block, which its core has just written, after the one before it.
+        std::vector<Mat3> running(static_cast<std::size_t>(threads), Mat3::Zero());
+        int used = threads;
+        run_team(threads, [&](int t, int count) {
+            const auto [begin, end] = team_block(n, t, count);
+            const auto me = static_cast<std::size_t>(t);
+            if (t == 0)
+                used = count; // 1 when the team was busy
+            if (t == 0)
+                running[me] = kick_and_sum_loop<affine(), rot()>(
+                    u, omega, force, torque, p.mass.data(), p.inv_mass.data(),
+                    p.inv_inertia.data(), begin, end, E, 0.5 * dt, Mat3::Zero());
+            else
+                kick_kernel<affine(), rot()>(u, omega, force, torque, p.inv_mass.data(),
+                                             p.inv_inertia.data(), begin, end, E, 0.5 * dt);
+            for (int turn = 1; turn < count; ++turn) {
+                team_barrier();
+                if (t == turn)
+                    running[me] = kinetic_sum_loop(u, p.mass.data(), begin, end, running[me - 1]);
+            }
+        });
+        return running[static_cast<std::size_t>(used - 1)];
     });
 }
 

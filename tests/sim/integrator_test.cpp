@@ -5,6 +5,7 @@
 #include "sim/neighbor_list.hpp"
 #include "sim/observables.hpp"
 #include "sim/particles.hpp"
+#include "sim/thread_team.hpp"
 
 #include <gtest/gtest.h>
 
@@ -119,25 +120,39 @@ TEST(Integrator, FusedPassesGiveTheSameBitsOnOneAndTwoThreads) {
     State base = random_state(5000, 11, true);
     NeighborList list(0.4);
     list.build(base.p.s, base.p.radius, base.cell);
-    State results[2] = {base, base};
-    bool moved[2] = {false, false};
-    Mat3 sums[2];
-    for (int t = 0; t < 2; ++t) {
-        omp_set_num_threads(t + 1);
-        State& st = results[t];
+    // One, two and three threads, and two threads asked for from inside a team call (the team
+    // is busy, so the passes run alone): the kinetic sum is handed along the threads in
+    // particle order, so it too must come out the same.
+    State results[4] = {base, base, base, base};
+    bool moved[4] = {false, false, false, false};
+    Mat3 sums[4];
+    const auto integrate = [&](int k) {
+        State& st = results[k];
         const DriftPlan plan = plan_drift(st.cell, 0.02, 1);
-        moved[t] = kick_and_drift(st.p, st.cell, plan, 0.02, true,
+        moved[k] = kick_and_drift(st.p, st.cell, plan, 0.02, true,
                                   list.displacement_test(st.p.size(), plan.h_new));
-        sums[t] = kick_particles_and_kinetic_sum(st.p, st.cell.velocity_gradient(), 0.02, true,
+        sums[k] = kick_particles_and_kinetic_sum(st.p, st.cell.velocity_gradient(), 0.02, true,
                                                  true);
+    };
+    for (int t = 0; t < 3; ++t) {
+        omp_set_num_threads(t + 1);
+        integrate(t);
     }
+    omp_set_num_threads(2);
+    run_team(2, [&](int t, int) {
+        if (t == 0)
+            integrate(3);
+    });
     omp_set_num_threads(saved);
-    EXPECT_EQ(moved[0], moved[1]);
-    EXPECT_EQ(sums[0], sums[1]);
-    for (std::size_t i = 0; i < base.p.size(); ++i) {
-        ASSERT_EQ(results[0].p.u[i], results[1].p.u[i]) << i;
-        ASSERT_EQ(results[0].p.s[i], results[1].p.s[i]) << i;
-        ASSERT_EQ(results[0].p.x[i], results[1].p.x[i]) << i;
-        ASSERT_EQ(results[0].p.omega[i], results[1].p.omega[i]) << i;
+    for (int k = 1; k < 4; ++k) {
+        EXPECT_EQ(moved[0], moved[k]) << "run " << k;
+        EXPECT_EQ(sums[0], sums[k]) << "run " << k;
     }
+    for (std::size_t i = 0; i < base.p.size(); ++i)
+        for (int k = 1; k < 4; ++k) {
+            ASSERT_EQ(results[0].p.u[i], results[k].p.u[i]) << i << ", run " << k;
+            ASSERT_EQ(results[0].p.s[i], results[k].p.s[i]) << i << ", run " << k;
+            ASSERT_EQ(results[0].p.x[i], results[k].p.x[i]) << i << ", run " << k;
+            ASSERT_EQ(results[0].p.omega[i], results[k].p.omega[i]) << i << ", run " << k;
+        }
 }
