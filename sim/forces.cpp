@@ -2,7 +2,6 @@
 
 #include "sim/parallel.hpp"
 
-
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -611,23 +610,23 @@ std::vector<TangentialSpring> carry_springs(const PairList& old_pairs,
     const bool renumbered = !new_to_old.empty();
     const auto n = static_cast<std::int64_t>(new_pairs.particle_count());
     for_blocks(n, [&](std::int64_t begin, std::int64_t end) {
-    for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
-        for (auto p = static_cast<std::size_t>(new_pairs.row_start[i]);
-             p < static_cast<std::size_t>(new_pairs.row_start[i + 1]); ++p) {
-            std::int32_t a = static_cast<std::int32_t>(i);
-            std::int32_t b = new_pairs.j[p];
-            if (renumbered) {
-                a = new_to_old[static_cast<std::size_t>(a)];
-                b = new_to_old[static_cast<std::size_t>(b)];
+        for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
+            for (auto p = static_cast<std::size_t>(new_pairs.row_start[i]);
+                 p < static_cast<std::size_t>(new_pairs.row_start[i + 1]); ++p) {
+                std::int32_t a = static_cast<std::int32_t>(i);
+                std::int32_t b = new_pairs.j[p];
+                if (renumbered) {
+                    a = new_to_old[static_cast<std::size_t>(a)];
+                    b = new_to_old[static_cast<std::size_t>(b)];
+                }
+                // The old list holds the pair under its smaller index; the spring of (j, i) is
+                // minus the spring of (i, j).
+                const double sign = a < b ? 1.0 : -1.0;
+                const std::int64_t q = a < b ? old_pairs.find(a, b) : old_pairs.find(b, a);
+                if (q >= 0)
+                    springs[p].xi = sign * old_springs[static_cast<std::size_t>(q)].xi;
             }
-            // The old list holds the pair under its smaller index; the spring of (j, i) is
-            // minus the spring of (i, j).
-            const double sign = a < b ? 1.0 : -1.0;
-            const std::int64_t q = a < b ? old_pairs.find(a, b) : old_pairs.find(b, a);
-            if (q >= 0)
-                springs[p].xi = sign * old_springs[static_cast<std::size_t>(q)].xi;
         }
-    }
     });
     return springs;
 }

@@ -2,7 +2,6 @@
 
 #include "common/errors.hpp"
 
-#include "sim/observables.hpp"
 #include "sim/parallel.hpp"
 
 #include <atomic>
@@ -148,12 +147,10 @@ template <bool Affine, bool Rotate, int Checks>
     return exceeded | (inner_exceeded << 1);
 }
 
-// f(begin, end) over [0, n): one call on one thread below kMinParallelItems (or with one
-// thread), else one static block of particles per thread of the team, f called from a plain
-// loop (an OpenMP pragma on the loop itself kept GCC from taking the vectorised path inside
-// the outlined function: measured scalar). Each particle's update is independent, so the
-// result does not depend on the thread count. Returns the bitwise or of what the calls
-// returned.
+// f(begin, end) over [0, n) in for_blocks' blocks, f called from a plain loop so that GCC
+// vectorises it (an OpenMP pragma on the loop itself had kept it scalar inside the outlined
+// function). Each particle's update is independent, so the result does not depend on the
+// thread count. Returns the bitwise or of what the calls returned.
 template <class RangeFunction>
 int in_thread_blocks(std::int64_t n, RangeFunction f) {
     std::atomic<int> any{0};
@@ -330,13 +327,12 @@ Mat3 kick_particles_and_kinetic_sum(Particles& p, const Mat3& L, double dt, bool
         run_team(threads, [&](int t, int count) {
             const auto [begin, end] = team_block(n, t, count);
             const auto me = static_cast<std::size_t>(t);
-            if (t == 0)
+            if (t == 0) {
                 used = count; // 1 when the team was busy
-            if (t == 0)
                 running[me] = kick_and_sum_loop<affine(), rot()>(
                     u, omega, force, torque, p.mass.data(), p.inv_mass.data(),
                     p.inv_inertia.data(), begin, end, E, 0.5 * dt, Mat3::Zero());
-            else
+            } else
                 kick_kernel<affine(), rot()>(u, omega, force, torque, p.inv_mass.data(),
                                              p.inv_inertia.data(), begin, end, E, 0.5 * dt);
             for (int turn = 1; turn < count; ++turn) {

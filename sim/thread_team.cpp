@@ -67,7 +67,7 @@ public:
     ~Team() {
         {
             std::lock_guard lock(sleep_mutex_);
-            stopping_ = true;
+            stopping_.store(true, std::memory_order_relaxed);
             generation_.fetch_add(1, std::memory_order_seq_cst);
         }
         wake_.notify_all();
@@ -80,7 +80,7 @@ public:
         add_workers(threads - 1);
         body_ = body;
         context_ = context;
-        threads_ = threads;
+        threads_.store(threads, std::memory_order_relaxed);
         finished_.store(0, std::memory_order_relaxed);
         // seq_cst on both sides with sleepers_: either this thread sees a sleeper and wakes it,
         // or the sleeper sees the new generation before it waits.
@@ -127,9 +127,10 @@ private:
     }
 
     void call(int thread, std::exception_ptr& error) {
-        tl_body_threads = threads_;
+        const int threads = threads_.load(std::memory_order_relaxed);
+        tl_body_threads = threads;
         try {
-            body_(context_, thread, threads_);
+            body_(context_, thread, threads);
         } catch (...) {
             error = std::current_exception();
         }
@@ -139,9 +140,9 @@ private:
     void work(int index, std::uint64_t seen) {
         for (;;) {
             seen = next_generation(seen);
-            if (stopping_)
+            if (stopping_.load(std::memory_order_relaxed))
                 return;
-            if (index < threads_) {
+            if (index < threads_.load(std::memory_order_relaxed)) {
                 call(index, errors_[static_cast<std::size_t>(index)]);
                 finished_.fetch_add(1, std::memory_order_release);
             }
@@ -168,11 +169,14 @@ private:
 
     std::vector<std::thread> workers_;
     std::vector<std::exception_ptr> errors_; // one per thread; thread t writes only its own
-    // The current call: written before generation_ advances, read after it is seen.
+    // The current call: written before generation_ advances, read after it is seen. The
+    // thread count and the stop flag are atomic because a worker that takes no part in a call
+    // may still be reading them when the next call is set up (the caller waits only for the
+    // workers that take part); their order comes from generation_.
     detail::TeamBody body_ = nullptr;
     void* context_ = nullptr;
-    int threads_ = 1;
-    bool stopping_ = false;
+    std::atomic<int> threads_{1};
+    std::atomic<bool> stopping_{false};
 
     alignas(64) std::atomic<std::uint64_t> generation_{0};
     alignas(64) std::atomic<int> finished_{0};

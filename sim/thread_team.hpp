@@ -28,7 +28,8 @@ void run_team_body(int threads, TeamBody body, void* context);
 // thread 0, and returns when every call has returned (an exception thrown by a call is
 // rethrown here). threads is the count asked for, or 1 when the team is busy: a call made from
 // inside a body, or from another thread while a run uses the team. So a body must give the same
-// result for any thread count, which every loop of the core does.
+// result for any thread count, which every loop of the core does. A body that can throw must not
+// wait at team_barrier (the other threads would wait there for it forever).
 template <class Body>
 void run_team(int threads, Body&& body) {
     auto call = [](void* context, int thread, int count) {
