@@ -103,7 +103,8 @@ po::options_description model_options(sim::RunConfig& c, std::uint64_t& seed) {
         "linear sampling, tau0")("mu-window", po::value<double>(&c.mu_window)->default_value(100.0),
                                  "mean mu over this window before t_c")(
         "threads", po::value<int>()->default_value(1),
-        "OpenMP threads (results are identical for any count)")(
+        "threads of one run (results are identical for any count; they wait by spinning, so "
+        "independent runs side by side should take one each)")(
         "out", po::value<std::string>(),
         "write the run file (HDF5, H5MD layout; docs/simulate.md)")(
         "timeseries", po::value<std::string>(), "write the time series to this TSV file")(

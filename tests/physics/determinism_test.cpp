@@ -1,4 +1,4 @@
-// A seed gives a bit-identical run, for any number of OpenMP threads.
+// A seed gives a bit-identical run, for any number of threads.
 #include "support/scenes.hpp"
 
 #include "sim/arrest_run.hpp"
