@@ -187,6 +187,12 @@ decltype(auto) with_flags(bool affine, bool rotate, Function f) {
     k[8] += mz * uz;
 }
 
+void from_matrix(const Mat3& m, double (&k)[9]) {
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            k[3 * r + c] = m(r, c);
+}
+
 Mat3 to_matrix(const double (&k)[9]) {
     Mat3 sum;
     sum << k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7], k[8];
@@ -201,8 +207,8 @@ template <bool Affine, bool Rotate>
                        const double* __restrict mass, const double* __restrict inv_mass,
                        const double* __restrict inv_inertia, std::int64_t begin,
                        std::int64_t end, const Matrix9& E, double half_dt, const Mat3& running) {
-    double k[9] = {running(0, 0), running(0, 1), running(0, 2), running(1, 0), running(1, 1),
-                   running(1, 2), running(2, 0), running(2, 1), running(2, 2)};
+    double k[9];
+    from_matrix(running, k);
     for (std::int64_t i = begin; i < end; ++i) {
         double ux, uy, uz;
         kick_one<Affine, Rotate>(u, omega, force, torque, inv_mass, inv_inertia, i, E, half_dt,
@@ -215,8 +221,8 @@ template <bool Affine, bool Rotate>
 // The kinetic sum alone over [begin, end), continued from `running`.
 [[gnu::noinline]] Mat3 kinetic_sum_loop(const double* __restrict u, const double* __restrict mass,
                                         std::int64_t begin, std::int64_t end, const Mat3& running) {
-    double k[9] = {running(0, 0), running(0, 1), running(0, 2), running(1, 0), running(1, 1),
-                   running(1, 2), running(2, 0), running(2, 1), running(2, 2)};
+    double k[9];
+    from_matrix(running, k);
     for (std::int64_t i = begin; i < end; ++i)
         add_kinetic(k, mass[i], u[3 * i], u[3 * i + 1], u[3 * i + 2]);
     return to_matrix(k);

@@ -92,10 +92,11 @@ public:
         std::exception_ptr error;
         call(0, error);
         spin_until([&] { return finished_.load(std::memory_order_acquire) == threads - 1; });
-        for (int t = 1; t < threads && !error; ++t)
-            error = std::exchange(errors_[static_cast<std::size_t>(t)], nullptr);
-        for (auto& e : errors_)
+        for (auto& e : errors_) { // the caller's error first, then the lowest thread's
+            if (!error)
+                error = e;
             e = nullptr;
+        }
         if (error)
             std::rethrow_exception(error);
     }
