@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# Was a run still decelerating when it arrested, or flowing steadily? (docs/reproduction.md,
+# session 18.) Below mu_c no steady flow exists: the strain rate falls all the way from the
+# collapse to the arrest. Above it the flow settles at a steady rate, and an arrest is a
+# fluctuation out of that flow (rarer as N grows). The log-slope of the strain rate over the
+# run's late window tells the two apart: for each run, the least-squares slope of ln gamma_dot
+# against ln t over [t_end / 4, t_end / 1.25] (t_end = t_c, or t_max when censored; the final
+# drop to arrest lies after the window), the median gamma_dot and phi there, and the slope of
+# phi against ln t (a creeping flow that still compacts, against a steady one at constant phi).
+# Reads each run's record (RUN.tsv, one line, simulate's record columns) and its time series
+# (RUN.series.tsv, log-spaced samples). Prints one TSV row per run; with --summary, one row per
+# (mu_s, ratio, N): runs, arrested, the median, smallest and largest slope, how many runs have
+# a slope above -1 (gamma_dot falling by less than a factor 1.8 over the window's half decade),
+# and the medians over runs of the window's median gamma_dot and phi.
+# Usage: bash bench/flow_state.sh [--summary] BIN RUN.tsv...
+set -euo pipefail
+summary=0
+if [ "${1:-}" = --summary ]; then summary=1; shift; fi
+[ $# -ge 2 ] || { echo "usage: flow_state.sh [--summary] BIN RUN.tsv..." >&2; exit 2; }
+bin=$1
+shift
+columns=$("$bin/simulate" --record-columns)
+per_run() {
+printf 'mu_s\tratio\tN\tseed\tarrested\tt_end\twindow_samples\tlog_slope\tgamma_dot_median\tphi_median\tphi_log_slope\n'
+for run in "$@"; do
+    series=${run%.tsv}.series.tsv
+    [ -r "$run" ] || { echo "flow_state.sh: cannot read $run" >&2; exit 2; }
+    [ -r "$series" ] || { echo "flow_state.sh: cannot read $series (the run's time series)" >&2; exit 2; }
+    { echo "$columns"; cat "$run"; } | awk -F'\t' -v series="$series" '
+        function sort(a, n,    i, j, v) { # insertion sort (a window holds a few dozen samples)
+            for (i = 2; i <= n; i++) { v = a[i]; for (j = i - 1; j >= 1 && a[j] > v; j--) a[j + 1] = a[j]; a[j + 1] = v }
+        }
+        NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+        NR == 2 {
+            arrested = $c["arrested"]; t_end = arrested ? $c["t_c"] : $c["t_max"]
+            lo = t_end / 4; hi = t_end / 1.25; n = 0
+            while ((getline line < series) > 0) {
+                if (line ~ /^#/) continue
+                split(line, f, "\t")
+                if (f[1] == "t") { for (i = 1; i in f; i++) s[f[i]] = i; continue }
+                t = f[s["t"]] + 0; g = f[s["gamma_dot"]] + 0
+                if (t < lo || t > hi || g <= 0) continue
+                n++; x[n] = log(t); y[n] = log(g); gs[n] = g; ph[n] = f[s["phi"]] + 0
+            }
+            if (n < 3) { printf "flow_state.sh: %s: %d samples in [%g, %g], need 3\n", series, n, lo, hi > "/dev/stderr"; exit 1 }
+            for (k = 1; k <= n; k++) { mx += x[k]; my += y[k] }
+            mx /= n; my /= n
+            for (k = 1; k <= n; k++) mp += ph[k]
+            mp /= n
+            for (k = 1; k <= n; k++) {
+                sxy += (x[k] - mx) * (y[k] - my); sxx += (x[k] - mx)^2; sxp += (x[k] - mx) * (ph[k] - mp)
+            }
+            phi_slope = sxp / sxx
+            sort(gs, n); sort(ph, n)
+            med_g = (n % 2) ? gs[(n + 1) / 2] : (gs[n / 2] + gs[n / 2 + 1]) / 2
+            med_p = (n % 2) ? ph[(n + 1) / 2] : (ph[n / 2] + ph[n / 2 + 1]) / 2
+            printf "%s\t%.4g\t%s\t%s\t%s\t%s\t%d\t%.3f\t%.3g\t%.4f\t%.5f\n", $c["mu_s"], $c["tau_a"] / $c["p_a"],
+                   $c["N"], $c["seed"], arrested, t_end, n, sxy / sxx, med_g, med_p, phi_slope
+        }'
+done
+}
+if [ "$summary" = 0 ]; then
+    per_run "$@"
+    exit 0
+fi
+rows=$(per_run "$@")
+printf 'mu_s\tratio\tN\truns\tarrested\tslope_median\tslope_min\tslope_max\tslope_above_-1\tgamma_dot_median\tphi_median\tphi_log_slope_median\n'
+printf '%s\n' "$rows" | tail -n +2 | sort -t$'\t' -k1,1g -k3,3n -k2,2g | awk -F'\t' '
+    function sort(a, n,    i, j, v) {
+        for (i = 2; i <= n; i++) { v = a[i]; for (j = i - 1; j >= 1 && a[j] > v; j--) a[j + 1] = a[j]; a[j + 1] = v }
+    }
+    function median(a, n) { sort(a, n); return (n % 2) ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2 }
+    function flush() {
+        if (!n) return
+        m = median(sl, n); lo = sl[1]; hi = sl[n]
+        printf "%s\t%s\t%s\t%d\t%d\t%.2f\t%.2f\t%.2f\t%d\t%.3g\t%.4f\t%.4f\n", key_mu, key_r, key_n, n, arr, m, lo, hi,
+               above, median(g, n), median(p, n), median(ps, n)
+        n = 0; arr = 0; above = 0
+    }
+    { key = $1 SUBSEP $2 SUBSEP $3
+      if (key != last) { flush(); last = key; key_mu = $1; key_r = $2; key_n = $3 }
+      n++; sl[n] = $8; g[n] = $9; p[n] = $10; ps[n] = $11; arr += $5; if ($8 > -1) above++ }
+    END { flush() }'
