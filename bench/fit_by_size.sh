@@ -13,15 +13,18 @@ set -euo pipefail
 [ $# -ge 5 ] || { echo "usage: fit_by_size.sh MU_S RATIO_LO RATIO_HI BIN N=RECORDS[,RECORDS...] ..." >&2; exit 2; }
 mu_s=$1 lo=$2 hi=$3 bin=$4
 shift 4
+for spec in "$@"; do # every input checked before the first line is printed
+    [ "${spec%%=*}" != "$spec" ] || { echo "fit_by_size.sh: '$spec' is not N=RECORDS" >&2; exit 2; }
+    IFS=, read -r -a list <<< "${spec#*=}"
+    for f in "${list[@]}"; do
+        [ -r "$f" ] || { echo "fit_by_size.sh: cannot read $f" >&2; exit 2; }
+    done
+done
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 printf 'N\testimator\tpoints\tmu_c\tmu_c_lo\tmu_c_hi\talpha\talpha_se\tt0\treduced_chi2\tdof\tstatus\n'
 for spec in "$@"; do
     n=${spec%%=*} files=${spec#*=}
-    [ "$n" != "$spec" ] || { echo "fit_by_size.sh: '$spec' is not N=RECORDS" >&2; exit 2; }
     IFS=, read -r -a list <<< "$files"
-    for f in "${list[@]}"; do
-        [ -r "$f" ] || { echo "fit_by_size.sh: cannot read $f" >&2; exit 2; }
-    done
     # One header, then the rows of every file at this friction and in the window (columns by name).
     awk -F'\t' -v f="$mu_s" -v lo="$lo" -v hi="$hi" '
         FNR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; if (NR == 1) print; next }

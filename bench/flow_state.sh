@@ -19,13 +19,16 @@ if [ "${1:-}" = --summary ]; then summary=1; shift; fi
 [ $# -ge 2 ] || { echo "usage: flow_state.sh [--summary] BIN RUN.tsv..." >&2; exit 2; }
 bin=$1
 shift
+for run in "$@"; do # every input checked before the first line is printed
+    [ -r "$run" ] || { echo "flow_state.sh: cannot read $run" >&2; exit 2; }
+    [ -r "${run%.tsv}.series.tsv" ] ||
+        { echo "flow_state.sh: cannot read ${run%.tsv}.series.tsv (the run's time series)" >&2; exit 2; }
+done
 columns=$("$bin/simulate" --record-columns)
 per_run() {
 printf 'mu_s\tratio\tN\tseed\tarrested\tt_end\twindow_samples\tlog_slope\tgamma_dot_median\tphi_median\tphi_log_slope\n'
 for run in "$@"; do
     series=${run%.tsv}.series.tsv
-    [ -r "$run" ] || { echo "flow_state.sh: cannot read $run" >&2; exit 2; }
-    [ -r "$series" ] || { echo "flow_state.sh: cannot read $series (the run's time series)" >&2; exit 2; }
     { echo "$columns"; cat "$run"; } | awk -F'\t' -v series="$series" '
         function sort(a, n,    i, j, v) { # insertion sort (a window holds a few dozen samples)
             for (i = 2; i <= n; i++) { v = a[i]; for (j = i - 1; j >= 1 && a[j] > v; j--) a[j + 1] = a[j]; a[j + 1] = v }
