@@ -25,14 +25,19 @@ for run in "$@"; do # every input checked before the first line is printed
         { echo "flow_state.sh: cannot read ${run%.tsv}.series.tsv (the run's time series)" >&2; exit 2; }
 done
 columns=$("$bin/simulate" --record-columns)
+# The awk functions both passes use: an insertion sort (a window holds a few dozen samples, a
+# group a few runs) and the median of a[1..n].
+stats='
+    function sort(a, n,    i, j, v) {
+        for (i = 2; i <= n; i++) { v = a[i]; for (j = i - 1; j >= 1 && a[j] > v; j--) a[j + 1] = a[j]; a[j + 1] = v }
+    }
+    function median(a, n) { sort(a, n); return (n % 2) ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2 }
+'
 per_run() {
 printf 'mu_s\tratio\tN\tseed\tarrested\tt_end\twindow_samples\tlog_slope\tgamma_dot_median\tphi_median\tphi_log_slope\n'
 for run in "$@"; do
     series=${run%.tsv}.series.tsv
-    { echo "$columns"; cat "$run"; } | awk -F'\t' -v series="$series" '
-        function sort(a, n,    i, j, v) { # insertion sort (a window holds a few dozen samples)
-            for (i = 2; i <= n; i++) { v = a[i]; for (j = i - 1; j >= 1 && a[j] > v; j--) a[j + 1] = a[j]; a[j + 1] = v }
-        }
+    { echo "$columns"; cat "$run"; } | awk -F'\t' -v series="$series" "$stats"'
         NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
         NR == 2 {
             arrested = $c["arrested"]; t_end = arrested ? $c["t_c"] : $c["t_max"]
@@ -46,33 +51,24 @@ for run in "$@"; do
                 n++; x[n] = log(t); y[n] = log(g); gs[n] = g; ph[n] = f[s["phi"]] + 0
             }
             if (n < 3) { printf "flow_state.sh: %s: %d samples in [%g, %g], need 3\n", series, n, lo, hi > "/dev/stderr"; exit 1 }
-            for (k = 1; k <= n; k++) { mx += x[k]; my += y[k] }
-            mx /= n; my /= n
-            for (k = 1; k <= n; k++) mp += ph[k]
-            mp /= n
+            for (k = 1; k <= n; k++) { mx += x[k]; my += y[k]; mp += ph[k] }
+            mx /= n; my /= n; mp /= n
             for (k = 1; k <= n; k++) {
                 sxy += (x[k] - mx) * (y[k] - my); sxx += (x[k] - mx)^2; sxp += (x[k] - mx) * (ph[k] - mp)
             }
             phi_slope = sxp / sxx
-            sort(gs, n); sort(ph, n)
-            med_g = (n % 2) ? gs[(n + 1) / 2] : (gs[n / 2] + gs[n / 2 + 1]) / 2
-            med_p = (n % 2) ? ph[(n + 1) / 2] : (ph[n / 2] + ph[n / 2 + 1]) / 2
             printf "%s\t%.4g\t%s\t%s\t%s\t%s\t%d\t%.3f\t%.3g\t%.4f\t%.5f\n", $c["mu_s"], $c["tau_a"] / $c["p_a"],
-                   $c["N"], $c["seed"], arrested, t_end, n, sxy / sxx, med_g, med_p, phi_slope
+                   $c["N"], $c["seed"], arrested, t_end, n, sxy / sxx, median(gs, n), median(ph, n), phi_slope
         }'
 done
 }
+rows=$(per_run "$@") # all rows first: a run that fails leaves no partial table
 if [ "$summary" = 0 ]; then
-    per_run "$@"
+    printf '%s\n' "$rows"
     exit 0
 fi
-rows=$(per_run "$@")
 printf 'mu_s\tratio\tN\truns\tarrested\tslope_median\tslope_min\tslope_max\tslope_above_-1\tgamma_dot_median\tphi_median\tphi_log_slope_median\n'
-printf '%s\n' "$rows" | tail -n +2 | sort -t$'\t' -k1,1g -k3,3n -k2,2g | awk -F'\t' '
-    function sort(a, n,    i, j, v) {
-        for (i = 2; i <= n; i++) { v = a[i]; for (j = i - 1; j >= 1 && a[j] > v; j--) a[j + 1] = a[j]; a[j + 1] = v }
-    }
-    function median(a, n) { sort(a, n); return (n % 2) ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2 }
+printf '%s\n' "$rows" | tail -n +2 | sort -t$'\t' -k1,1g -k3,3n -k2,2g | awk -F'\t' "$stats"'
     function flush() {
         if (!n) return
         m = median(sl, n); lo = sl[1]; hi = sl[n]
