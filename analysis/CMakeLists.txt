@@ -8,6 +8,7 @@ add_library(flowarrest_analysis SHARED
     two_sample.cpp
     campaign.cpp
     gsl_support.cpp
+    boundary.cpp
 )
 add_library(flowarrest::analysis ALIAS flowarrest_analysis)
 target_include_directories(flowarrest_analysis PUBLIC

@@ -4,7 +4,6 @@
 
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
-#include <gsl/gsl_roots.h>
 
 #include <algorithm>
 #include <cmath>
@@ -330,22 +329,8 @@ bool profile_limit(ProfileRoot& root, double first_step, int direction, double& 
     }
     if (!crossed)
         return false;
-    gsl_function f{&profile_excess, &root};
-    std::unique_ptr<gsl_root_fsolver, decltype(&gsl_root_fsolver_free)> solver(
-        gsl_root_fsolver_alloc(gsl_root_fsolver_brent), &gsl_root_fsolver_free);
-    if (gsl_root_fsolver_set(solver.get(), &f, std::min(inside, outside),
-                             std::max(inside, outside)) != GSL_SUCCESS)
-        return false;
-    for (int it = 0; it < 100; ++it) {
-        if (gsl_root_fsolver_iterate(solver.get()) != GSL_SUCCESS)
-            return false;
-        const double lo = gsl_root_fsolver_x_lower(solver.get());
-        const double hi = gsl_root_fsolver_x_upper(solver.get());
-        if (gsl_root_test_interval(lo, hi, 0.0, 1e-10) == GSL_SUCCESS)
-            break;
-    }
-    limit = gsl_root_fsolver_root(solver.get());
-    return std::isfinite(limit);
+    return detail::brent_root([&root](double theta) { return profile_excess(theta, &root); },
+                              inside, outside, 0.0, 1e-10, limit);
 }
 
 } // namespace

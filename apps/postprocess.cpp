@@ -1,6 +1,7 @@
 // postprocess: the statistics of arrest from arrest times of any source.
 //   postprocess SUBCOMMAND [options] [FILE...]      (FILE "-" or absent: stdin)
-// Subcommands: lognormal, compare, survival, bootstrap, ensemble, powerlaw. TSV on stdout.
+// Subcommands: lognormal, compare, survival, bootstrap, ensemble, powerlaw, boundary, campaign,
+// ks. TSV on stdout.
 #include "common/errors.hpp"
 
 #include "apps/cli.hpp"
@@ -35,6 +36,9 @@ Subcommands (one sample of arrest times; FILE is numbers one per line, TSV or CS
 Subcommands over tables:
   ensemble    simulate's TSV records or HDF5 run files grouped by (mu_s, tau_a)
   powerlaw    fit tbar - t0 = A (mu_c - mu)^-alpha per mu_s (reads ensemble's output)
+  boundary    where a 0/1 outcome (arrested by --by-time T; log_slope <= X of
+              bench/flow_state.sh) changes with the ratio: logistic midpoint x50 and width
+              with profile-likelihood intervals, per (mu_s, N) (records or any table)
 
 Censoring: a column 'arrested' (1 = arrested at t, 0 = still flowing at t) wherever present,
 or --t-max T (times >= T are censored at T). Output: TSV with one header line (--json for
@@ -66,6 +70,7 @@ struct PostprocessOptions {
     po::options_description sample{"Sample (lognormal, compare, survival, bootstrap, ks)"};
     po::options_description fit{"powerlaw"};
     po::options_description plan{"campaign"};
+    po::options_description boundary{"boundary"};
 };
 void add_options(PostprocessOptions& o) {
     po::options_description& common = o.common;
@@ -148,6 +153,16 @@ void add_options(PostprocessOptions& o) {
         "extend-factor", po::value<double>()->default_value(d.extend_factor),
         "extend censored runs to this multiple of their t_max")(
         "wald-interval", "mu_c's interval as z se instead of the profile likelihood");
+    o.boundary.add_options()("x-column", po::value<std::string>()->default_value(""),
+                             "the ratio (default 'ratio', else tau_a / p_a)")(
+        "outcome-column", po::value<std::string>()->default_value(""),
+        "0/1 outcome, 1 on the low side (default 'arrested')")(
+        "outcome-at-most", po::value<double>(),
+        "outcome = (outcome column <= X), e.g. --outcome-column log_slope --outcome-at-most -1")(
+        "by-time", po::value<double>(),
+        "outcome = arrested with t_c <= T (records; a run censored before T is an error)")(
+        "group-columns", po::value<std::string>()->default_value("mu_s,N"),
+        "fit each combination of these columns (those present) separately");
 }
 
 // --mean-interval and --mean-min-arrested, checked.
@@ -212,6 +227,40 @@ postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::
     std::fprintf(stderr, "postprocess: campaign: %s\n", log.c_str());
     comment << " mu_s=" << cli::format_number(vm["mu-s"].as<double>());
     return table;
+}
+
+// boundary: a logistic boundary per group over every file's rows.
+postprocess::OutputTable boundary_table(const po::variables_map& vm,
+                                        const std::vector<std::string>& files, double confidence,
+                                        std::ostringstream& comment) {
+    postprocess::BoundaryColumns columns;
+    columns.x = vm["x-column"].as<std::string>();
+    columns.outcome = vm["outcome-column"].as<std::string>();
+    if (vm.count("outcome-at-most")) {
+        columns.at_most = vm["outcome-at-most"].as<double>();
+        if (!std::isfinite(*columns.at_most))
+            throw ConfigError("--outcome-at-most must be finite");
+        comment << " outcome_at_most=" << cli::format_number(*columns.at_most);
+    }
+    if (vm.count("by-time")) {
+        columns.by_time = vm["by-time"].as<double>();
+        if (!(*columns.by_time > 0 && std::isfinite(*columns.by_time)))
+            throw ConfigError("--by-time must be > 0 (got " +
+                              cli::format_number(*columns.by_time) + ")");
+        comment << " by_time=" << cli::format_number(*columns.by_time);
+    }
+    columns.groups.clear();
+    std::stringstream items(vm["group-columns"].as<std::string>());
+    std::string item;
+    while (std::getline(items, item, ','))
+        if (!item.empty())
+            columns.groups.push_back(item);
+    analysis::BoundaryOptions options;
+    options.confidence = confidence;
+    std::vector<cli::Table> tables;
+    for (const auto& f : files)
+        tables.push_back(load_table(f));
+    return postprocess::boundary_command(tables, columns, options);
 }
 
 // --fix-mu-c VALUE (every group) or GROUP=VALUE,GROUP=VALUE (per group).
@@ -330,7 +379,8 @@ int body(int argc, char** argv) {
         return cli::kExitOk;
     }
     const std::set<std::string> known{"lognormal", "compare",  "survival",
-                                      "bootstrap", "ensemble", "powerlaw", "ks", "campaign"};
+                                      "bootstrap", "ensemble", "powerlaw", "ks", "campaign",
+                                      "boundary"};
     if (!known.count(command))
         throw cli::UsageError("unknown subcommand '" + command + "'");
 
@@ -341,14 +391,19 @@ int body(int argc, char** argv) {
     po::positional_options_description positional;
     positional.add("files", -1);
     po::options_description all;
-    all.add(groups.common).add(groups.sample).add(groups.fit).add(groups.plan).add(hidden);
+    all.add(groups.common)
+        .add(groups.sample)
+        .add(groups.fit)
+        .add(groups.plan)
+        .add(groups.boundary)
+        .add(hidden);
     po::variables_map vm;
     po::store(po::command_line_parser(argc - 1, argv + 1).options(all).positional(positional).run(),
               vm);
     po::notify(vm);
     if (vm.count("help")) {
         std::cout << kUsage << "\n" << groups.common << "\n" << groups.sample << "\n" << groups.fit
-                  << "\n" << groups.plan;
+                  << "\n" << groups.plan << "\n" << groups.boundary;
         return cli::kExitOk;
     }
     std::vector<std::string> files = vm.count("files") ? vm["files"].as<std::vector<std::string>>()
@@ -362,7 +417,8 @@ int body(int argc, char** argv) {
                               std::to_string(files.size()) + ")");
     if (command == "ks" && files.size() != 2)
         throw cli::UsageError("ks reads two files (got " + std::to_string(files.size()) + ")");
-    if (command != "ensemble" && command != "ks" && command != "campaign" && files.size() != 1)
+    if (command != "ensemble" && command != "boundary" && command != "ks" &&
+        command != "campaign" && files.size() != 1)
         throw cli::UsageError(command + " reads one file (got " + std::to_string(files.size()) +
                               ")");
 
@@ -389,6 +445,8 @@ int body(int argc, char** argv) {
                 << " mean_min_arrested=" << mean.min_arrested;
     } else if (command == "powerlaw") {
         table = powerlaw_table(vm, files[0], comment);
+    } else if (command == "boundary") {
+        table = boundary_table(vm, files, confidence, comment);
     } else {
         table = sample_table(command, vm, files, boot, comment);
     }

@@ -479,4 +479,113 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
     return out;
 }
 
+OutputTable boundary_command(const std::vector<cli::Table>& tables,
+                             const BoundaryColumns& columns,
+                             const analysis::BoundaryOptions& options) {
+    if (columns.at_most && columns.by_time)
+        throw ConfigError("boundary: the outcome comes from --outcome-at-most or --by-time, not both");
+    std::vector<std::string> groups;
+    struct Group {
+        std::vector<double> x;
+        std::vector<std::uint8_t> y;
+        long censored_early = 0; // runs censored before by_time: outcome unknown
+        std::string first_early; // the first such run's file and line
+    };
+    std::map<std::vector<double>, Group> fits;
+    for (const auto& table : tables) {
+        // The group columns are those of the first table that has them; every table must agree.
+        std::vector<std::string> present;
+        for (const auto& g : columns.groups)
+            if (table.find(g) >= 0)
+                present.push_back(g);
+        if (&table == &tables.front())
+            groups = present;
+        else if (present != groups)
+            throw InputError(table.source + ": has other group columns than " +
+                             tables.front().source);
+        std::vector<double> x;
+        if (!columns.x.empty()) {
+            x = table.column(columns.x);
+        } else if (table.find("ratio") >= 0) {
+            x = table.column("ratio");
+        } else {
+            const auto& tau = table.column("tau_a");
+            const auto& p = table.column("p_a");
+            for (std::size_t i = 0; i < table.rows(); ++i)
+                x.push_back(tau[i] / p[i]);
+        }
+        const std::string outcome_name = columns.outcome.empty() ? "arrested" : columns.outcome;
+        const auto& outcome = table.column(outcome_name);
+        const std::vector<double>* t_c = columns.by_time ? &table.column("t_c") : nullptr;
+        const std::vector<double>* t_max = columns.by_time ? &table.column("t_max") : nullptr;
+        for (std::size_t i = 0; i < table.rows(); ++i) {
+            const double v = outcome[i];
+            if (!std::isfinite(x[i]) || cli::Table::missing(v))
+                throw InputError(line_of(table, i) + ": the ratio or '" + outcome_name +
+                                 "' is missing");
+            std::vector<double> key;
+            for (const auto& g : groups)
+                key.push_back(table.column(g)[i]);
+            Group& group = fits[key];
+            std::uint8_t y = 0;
+            if (columns.at_most) {
+                y = v <= *columns.at_most ? 1 : 0;
+            } else {
+                if (v != 0.0 && v != 1.0)
+                    throw InputError(line_of(table, i) + ": '" + outcome_name +
+                                     "' must be 0 or 1 (got " + cli::format_number(v) +
+                                     "; --outcome-at-most X reads a number against X)");
+                y = v == 1.0 ? 1 : 0;
+                if (columns.by_time) {
+                    if (!y && (*t_max)[i] < *columns.by_time) {
+                        if (group.censored_early++ == 0)
+                            group.first_early = line_of(table, i);
+                        continue;
+                    }
+                    y = y && (*t_c)[i] <= *columns.by_time ? 1 : 0;
+                }
+            }
+            group.x.push_back(x[i]);
+            group.y.push_back(y);
+        }
+    }
+    OutputTable out;
+    out.columns = groups;
+    for (const char* c : {"n", "n_low_side", "x50", "x50_lo", "x50_hi", "width", "width_lo",
+                          "width_hi", "status"})
+        out.columns.push_back(c);
+    bool any = false;
+    for (const auto& [key, g] : fits) {
+        analysis::BoundaryFit f;
+        if (g.censored_early > 0) // the group's outcome at by_time is not known
+            f.message = std::to_string(g.censored_early) + " runs censored before --by-time " +
+                        cli::format_number(*columns.by_time) + " (the first " + g.first_early +
+                        "): their outcome then is unknown (extend them, or choose a smaller T)";
+        else
+            f = analysis::fit_logistic_boundary(g.x, g.y, options);
+        std::vector<Field> row(key.begin(), key.end());
+        row.push_back(f.n);
+        row.push_back(f.n_low_side);
+        row.push_back(number_or_undefined(f.ok(), f.x50));
+        row.push_back(number_or_undefined(f.ok() && !f.x50_low_open, f.x50_low));
+        row.push_back(number_or_undefined(f.ok() && !f.x50_high_open, f.x50_high));
+        row.push_back(number_or_undefined(f.ok(), f.width));
+        row.push_back(number_or_undefined(f.ok() && !f.width_low_open, f.width_low));
+        row.push_back(number_or_undefined(f.ok() && !f.width_high_open, f.width_high));
+        row.push_back(std::string(to_string(f.status)));
+        out.rows.push_back(std::move(row));
+        any = any || f.ok();
+        if (!f.message.empty()) {
+            std::string where;
+            for (std::size_t k = 0; k < groups.size(); ++k)
+                where += (k ? " " : "") + groups[k] + "=" + cli::format_number(key[k]);
+            std::fprintf(stderr, "postprocess: boundary: %s%s%s\n", where.c_str(),
+                         where.empty() ? "" : ": ", f.message.c_str());
+        }
+    }
+    if (!any)
+        throw NumericalError("boundary: no group has an estimate");
+    return out;
+}
+
 } // namespace flowarrest::postprocess

@@ -3,6 +3,7 @@
 // The subcommands of postprocess as functions from parsed inputs to an output table, so that
 // main stays a dispatcher. Each throws IoError for bad input (naming file and line) and
 // NumericalError when a fit fails on the data it was given.
+#include "analysis/boundary.hpp"
 #include "analysis/divergence_fit.hpp"
 #include "analysis/survival.hpp"
 #include "apps/table_io.hpp"
@@ -75,5 +76,22 @@ struct PowerlawScreen {
 OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& columns,
                              const analysis::DivergenceOptions& options,
                              const PowerlawScreen& screen = {});
+
+// Where a binary outcome changes with the stress ratio (analysis::fit_logistic_boundary), per
+// group. The outcome of each row is 1 on the low-ratio side: by default the 0/1 column
+// 'arrested'; with by_time, arrested with t_c <= T (a row censored before T is an error: its
+// outcome at T is unknown); with at_most, outcome_column <= X (flow_state.sh's log_slope <= -1:
+// still decelerating). A group whose fit fails gets its status and a line on stderr;
+// NumericalError when no group has an estimate.
+struct BoundaryColumns {
+    std::string x;                 // "" = 'ratio' when present, else tau_a / p_a (records)
+    std::string outcome;           // "" = 'arrested'
+    std::optional<double> at_most; // outcome = (outcome column <= at_most)
+    std::optional<double> by_time; // outcome = arrested with t_c <= by_time
+    std::vector<std::string> groups{"mu_s", "N"}; // those present
+};
+OutputTable boundary_command(const std::vector<cli::Table>& tables,
+                             const BoundaryColumns& columns,
+                             const analysis::BoundaryOptions& options);
 
 } // namespace flowarrest::postprocess

@@ -46,7 +46,7 @@ function(flowarrest_analysis_test name)
         PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endfunction()
 foreach(t lognormal_test survival_test bootstrap_test divergence_fit_test
-        model_comparison_test two_sample_test campaign_test)
+        model_comparison_test two_sample_test campaign_test boundary_test)
     flowarrest_analysis_test(${t})
 endforeach()
 

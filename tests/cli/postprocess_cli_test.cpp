@@ -420,3 +420,67 @@ TEST_F(PostprocessCli, TabulateBracketsMuCFromTheOutcomesAlone) {
     EXPECT_NE(table.find("\t50\t23\t0.31\t0.41\tNA\tNA\n"), std::string::npos) << table;
 }
 } // namespace
+
+TEST_F(PostprocessCli, BoundaryReadsRecordsAtAHorizonAndAnyZeroOneOutcome) {
+    // mu_s = 1: ratios 0.1-0.5, arrested by T = 500 below and not above, with two runs on the
+    // wrong side; mu_s = 0.5: one run censored at 200, before T, so its outcome is unknown.
+    std::string records = kRecordHeader, plain = "ratio\tlog_slope\ty\n";
+    const double ratios[] = {0.1, 0.1, 0.2, 0.2, 0.3, 0.3, 0.4, 0.4, 0.5, 0.5};
+    const int arrested_by_t[] = {1, 1, 1, 0, 1, 1, 0, 1, 0, 0};
+    for (int k = 0; k < 10; ++k) {
+        const bool a = arrested_by_t[k];
+        // An arrest after T counts as not arrested by T.
+        records += "1\t" + std::to_string(ratios[k] * 1e-4) + "\t1e-4\t10\t" + std::to_string(k) +
+                   (a ? "\t1\t300\t1000" : (k % 2 ? "\t1\t800\t1000" : "\t0\t1000\t1000")) +
+                   "\t0.3\t0.59\t4\t1\t1\n";
+        plain += std::to_string(ratios[k]) + (a ? "\t-3.5\t1\n" : "\t-0.2\t0\n");
+    }
+    records += "0.5\t1e-5\t1e-4\t10\t1\t0\t200\t200\t0.3\t0.59\t4\t1\t1\n";
+    const fs::path in = file("runs.tsv", records), flow = file("flow.tsv", plain);
+    const CommandResult r = run("boundary --by-time 500 " + in.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("mu_s=0.5 N=10: 1 runs censored before --by-time 500"), std::string::npos)
+        << r.err;
+    std::istringstream lines(r.out);
+    std::string line;
+    std::getline(lines, line); // comment
+    std::getline(lines, line);
+    EXPECT_EQ(line, "mu_s\tN\tn\tn_low_side\tx50\tx50_lo\tx50_hi\twidth\twidth_lo\twidth_hi\tstatus");
+    std::vector<std::vector<std::string>> rows;
+    while (std::getline(lines, line))
+        rows.push_back(tab_fields(line));
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[0][0], "0.5");
+    EXPECT_EQ(rows[0][10], "invalid_input");
+    EXPECT_EQ(rows[1][2], "10");
+    EXPECT_EQ(rows[1][3], "6");
+    EXPECT_EQ(rows[1][10], "ok");
+    const double x50 = std::stod(rows[1][4]);
+    EXPECT_GT(x50, 0.2);
+    EXPECT_LT(x50, 0.45);
+    // The same outcomes as a plain 0/1 column, and as log_slope <= -1: the same fit, digit
+    // for digit (the ratio of the records is tau_a / p_a, here exact to print precision).
+    for (const std::string args : {"--outcome-column y", "--outcome-column log_slope --outcome-at-most -1"}) {
+        const CommandResult p = run("boundary " + args + " " + flow.string());
+        ASSERT_EQ(p.code, 0) << p.err;
+        std::istringstream pl(p.out);
+        std::getline(pl, line);
+        std::getline(pl, line);
+        std::getline(pl, line);
+        const auto f = tab_fields(line);
+        ASSERT_EQ(f.size(), 9u) << line; // no group columns in this table
+        EXPECT_NEAR(std::stod(f[2]), x50, 1e-9 * x50) << args;
+    }
+    // A value other than 0/1 without --outcome-at-most: one line naming the file and line.
+    const CommandResult bad = run("boundary --outcome-column log_slope " + flow.string());
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_EQ(count_lines(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find("flow.tsv:2: 'log_slope' must be 0 or 1"), std::string::npos) << bad.err;
+    EXPECT_TRUE(bad.out.empty());
+    // No group with an estimate (a step): exit 1, nothing on stdout.
+    const fs::path step = file("step.tsv", "ratio\ty\n0.1\t1\n0.2\t1\n0.3\t0\n0.4\t0\n");
+    const CommandResult s = run("boundary --outcome-column y " + step.string());
+    EXPECT_EQ(s.code, 1);
+    EXPECT_NE(s.err.find("a step"), std::string::npos) << s.err;
+    EXPECT_TRUE(s.out.empty());
+}

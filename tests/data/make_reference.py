@@ -301,3 +301,50 @@ write("divergence_side_errors.tsv", ["mu", "tbar", "tbar_lo", "tbar_hi"],
       [tuple(map(float, v)) for v in zip(mu_s, tbar_s, lo_a, hi_a)])
 write("divergence_side_errors.ref.tsv", ["mu_c", "alpha", "t0", "A", "chi2"],
       [(float(r.x[0]), float(r.x[1]), float(r.x[3]), float(np.exp(r.x[2])), float(2 * r.cost))])
+
+
+# Logistic boundary (analysis/boundary.hpp): P(y = 1 | x) = 1 / (1 + exp((x - x50) / w)) by
+# maximum likelihood on (x50, ln w), and the 95% profile-likelihood limits of x50 and w (the
+# other parameter re-fitted), scipy's minimisers and brentq. Its own generator, so the cases
+# above do not move.
+rng_b = np.random.default_rng(20261223)
+x_b = np.repeat(np.arange(0.30, 0.401, 0.02), 8)
+y_b = (rng_b.random(x_b.size) < 1 / (1 + np.exp((x_b - 0.355) / 0.012))).astype(int)
+
+
+def nll_b(x50, log_w):
+    z = (x_b - x50) / np.exp(log_w)
+    return float(np.sum(np.logaddexp(0.0, z) - (1 - y_b) * z))
+
+
+fit_b = optimize.minimize(lambda p: nll_b(*p), [0.35, np.log(0.02)], method="Nelder-Mead",
+                          options={"xatol": 1e-12, "fatol": 1e-14, "maxiter": 20000})
+fit_b = optimize.minimize(lambda p: nll_b(*p), fit_b.x, method="BFGS", options={"gtol": 1e-11})
+x50_b, logw_b = fit_b.x
+floor_b = nll_b(x50_b, logw_b)
+half_chi2 = 0.5 * stats.chi2.ppf(0.95, 1)
+
+
+def excess_x50(v):
+    r = optimize.minimize_scalar(lambda q: nll_b(v, q), bracket=(logw_b - 1, logw_b + 1), tol=1e-12)
+    return r.fun - floor_b - half_chi2
+
+
+def excess_logw(q):
+    r = optimize.minimize_scalar(lambda v: nll_b(v, q), bracket=(x50_b - 0.01, x50_b + 0.01), tol=1e-12)
+    return r.fun - floor_b - half_chi2
+
+
+def crossing(f, at, step):
+    out = at + step
+    while f(out) < 0:
+        out += step
+    return optimize.brentq(f, out - step, out, xtol=1e-13)
+
+
+write("boundary_sample.tsv", ["x", "y"], [(float(a), int(b)) for a, b in zip(x_b, y_b)])
+write("boundary_sample.ref.tsv",
+      ["x50", "width", "log_likelihood", "x50_low", "x50_high", "width_low", "width_high"],
+      [(float(x50_b), float(np.exp(logw_b)), -floor_b, crossing(excess_x50, x50_b, -0.002),
+        crossing(excess_x50, x50_b, 0.002), float(np.exp(crossing(excess_logw, logw_b, -0.1))),
+        float(np.exp(crossing(excess_logw, logw_b, 0.1))))])
