@@ -554,7 +554,6 @@ OutputTable boundary_command(const std::vector<cli::Table>& tables,
     for (const char* c : {"n", "n_low_side", "x50", "x50_lo", "x50_hi", "width", "width_lo",
                           "width_hi", "status"})
         out.columns.push_back(c);
-    bool any = false;
     for (const auto& [key, g] : fits) {
         analysis::BoundaryFit f;
         if (g.censored_early > 0) // the group's outcome at by_time is not known
@@ -574,7 +573,6 @@ OutputTable boundary_command(const std::vector<cli::Table>& tables,
         row.push_back(number_or_undefined(f.ok() && !f.width_high_open, f.width_high));
         row.push_back(std::string(to_string(f.status)));
         out.rows.push_back(std::move(row));
-        any = any || f.ok();
         if (!f.message.empty()) {
             std::string where;
             for (std::size_t k = 0; k < groups.size(); ++k)
@@ -583,8 +581,6 @@ OutputTable boundary_command(const std::vector<cli::Table>& tables,
                          where.empty() ? "" : ": ", f.message.c_str());
         }
     }
-    if (!any)
-        throw NumericalError("boundary: no group has an estimate");
     return out;
 }
 

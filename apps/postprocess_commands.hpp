@@ -81,8 +81,8 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
 // group. The outcome of each row is 1 on the low-ratio side: by default the 0/1 column
 // 'arrested'; with by_time, arrested with t_c <= T (a row censored before T is an error: its
 // outcome at T is unknown); with at_most, outcome_column <= X (flow_state.sh's log_slope <= -1:
-// still decelerating). A group whose fit fails gets its status and a line on stderr;
-// NumericalError when no group has an estimate.
+// still decelerating). A group whose fit fails gets its status (NA numbers) and a line on
+// stderr, as in powerlaw: a pipeline's table says which groups have no boundary.
 struct BoundaryColumns {
     std::string x;                 // "" = 'ratio' when present, else tau_a / p_a (records)
     std::string outcome;           // "" = 'arrested'

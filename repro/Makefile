@@ -27,7 +27,7 @@ RUNS := $(foreach r,$(RUNS),$(if $(and $(wildcard $(r)),$(if $(wildcard $(r).exi
 endif
 
 .PHONY: all runs extend clean FORCE print-runs slurm slurm-status
-all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(OUT)/compare.md $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
+all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(OUT)/compare.md $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png boundary
 runs: $(RUNS)
 
 # A run depends on its scene file and on a stamp holding the parameters it is run with
@@ -106,6 +106,22 @@ $(OUT)/compare.md: $(OUT)/table.tsv $(OUT)/table_lognormal.tsv $(ROOT)/repro/com
 
 $(OUT)/table.md: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
 	$(BIN)/tabulate --format markdown --out $@ $^
+
+# Two boundaries per (mu_s, N) that need no power law (postprocess boundary: a logistic
+# midpoint and width with profile intervals; docs/reproduction.md, session 19): where the runs
+# stop decelerating all the way to arrest (flow_state.tsv's log_slope of gamma_dot against t
+# over each run's late window <= FLOW_SLOPE), and where half of them arrest by t_max. Fig. 2's
+# time series are what flow_state.sh reads, so records alone cannot remake these two.
+FLOW_SLOPE ?= -1
+.PHONY: boundary
+boundary: $(OUT)/boundary_flow.tsv $(OUT)/boundary_arrest.tsv
+$(OUT)/flow_state.tsv: $(RUNS) $(OUT)/run_list $(ROOT)/repro/flow_state.sh
+	bash $(ROOT)/repro/flow_state.sh $(BIN) $(RUNS) > $@.tmp
+	mv $@.tmp $@
+$(OUT)/boundary_flow.tsv: $(OUT)/flow_state.tsv
+	$(BIN)/postprocess boundary --outcome-column log_slope --outcome-at-most $(FLOW_SLOPE) --out $@ $<
+$(OUT)/boundary_arrest.tsv: $(OUT)/runs.tsv
+	$(BIN)/postprocess boundary --by-time $(T_MAX) --out $@ $<
 
 # Fig. 2: gamma_dot(t) and phi(t) of seed 1 at every stress of one friction, with the scene's
 # arrest threshold (FIG2_THRESHOLD of the scale, else the scene's gamma-dot-min, else

@@ -477,10 +477,10 @@ TEST_F(PostprocessCli, BoundaryReadsRecordsAtAHorizonAndAnyZeroOneOutcome) {
     EXPECT_EQ(count_lines(bad.err), 1) << bad.err;
     EXPECT_NE(bad.err.find("flow.tsv:2: 'log_slope' must be 0 or 1"), std::string::npos) << bad.err;
     EXPECT_TRUE(bad.out.empty());
-    // No group with an estimate (a step): exit 1, nothing on stdout.
+    // A step has no estimate: its row says so (NA, degenerate), with the step on stderr.
     const fs::path step = file("step.tsv", "ratio\ty\n0.1\t1\n0.2\t1\n0.3\t0\n0.4\t0\n");
     const CommandResult s = run("boundary --outcome-column y " + step.string());
-    EXPECT_EQ(s.code, 1);
+    EXPECT_EQ(s.code, 0);
     EXPECT_NE(s.err.find("a step"), std::string::npos) << s.err;
-    EXPECT_TRUE(s.out.empty());
+    EXPECT_NE(s.out.find("4\t2\tNA\tNA\tNA\tNA\tNA\tNA\tdegenerate"), std::string::npos) << s.out;
 }

@@ -12,7 +12,7 @@
 # (mu_s, ratio, N): runs, arrested, the median, smallest and largest slope, how many runs have
 # a slope above -1 (gamma_dot falling by less than a factor 1.8 over the window's half decade),
 # and the medians over runs of the window's median gamma_dot and phi.
-# Usage: bash bench/flow_state.sh [--summary] BIN RUN.tsv...
+# Usage: bash repro/flow_state.sh [--summary] BIN RUN.tsv...
 set -euo pipefail
 summary=0
 if [ "${1:-}" = --summary ]; then summary=1; shift; fi
