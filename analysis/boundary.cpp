@@ -68,39 +68,39 @@ double minimise_convex(F f, double x, double floor, int max_iterations, double t
     return value;
 }
 
-// Profile of -ln L with c held: min over b >= 0 (the model's w > 0), from b_start.
-double profile_at_midpoint(const Scaled& d, double c, double b_start, const BoundaryOptions& o) {
-    auto f = [&](double b, double& g, double& h) {
+// -ln L minimised along one line of the parameters, eta_i = k_i t + e_i, over t >= floor, from
+// t_start: convex in t. Both profiles are such lines.
+double minimise_along(const Scaled& d, const std::vector<double>& k, const std::vector<double>& e,
+                      double t_start, double floor, const BoundaryOptions& o) {
+    auto f = [&](double t, double& g, double& h) {
         double v = 0;
         g = 0;
         h = 0;
         for (std::size_t i = 0; i < d.z.size(); ++i) {
-            const double u = d.z[i] - c, eta = b * u, p = logistic(eta);
+            const double eta = k[i] * t + e[i], p = logistic(eta);
             v += softplus(eta) - d.not_low[i] * eta;
-            g += (p - d.not_low[i]) * u;
-            h += p * (1.0 - p) * u * u;
+            g += (p - d.not_low[i]) * k[i];
+            h += p * (1.0 - p) * k[i] * k[i];
         }
         return v;
     };
-    return minimise_convex(f, std::max(0.0, b_start), 0.0, o.max_iterations, o.tolerance);
+    return minimise_convex(f, std::max(floor, t_start), floor, o.max_iterations, o.tolerance);
 }
 
-// Profile of -ln L with b held: min over the intercept a = -b c, from a_start.
+// Profile of -ln L with c held: eta = b (z - c), min over b >= 0 (the model's w > 0).
+double profile_at_midpoint(const Scaled& d, double c, double b_start, const BoundaryOptions& o) {
+    std::vector<double> k(d.z.size()), e(d.z.size(), 0.0);
+    for (std::size_t i = 0; i < k.size(); ++i)
+        k[i] = d.z[i] - c;
+    return minimise_along(d, k, e, b_start, 0.0, o);
+}
+
+// Profile of -ln L with b held: eta = a + b z, min over the intercept a = -b c.
 double profile_at_slope(const Scaled& d, double b, double a_start, const BoundaryOptions& o) {
-    auto f = [&](double a, double& g, double& h) {
-        double v = 0;
-        g = 0;
-        h = 0;
-        for (std::size_t i = 0; i < d.z.size(); ++i) {
-            const double eta = a + b * d.z[i], p = logistic(eta);
-            v += softplus(eta) - d.not_low[i] * eta;
-            g += p - d.not_low[i];
-            h += p * (1.0 - p);
-        }
-        return v;
-    };
-    return minimise_convex(f, a_start, -std::numeric_limits<double>::infinity(), o.max_iterations,
-                           o.tolerance);
+    std::vector<double> k(d.z.size(), 1.0), e(d.z.size());
+    for (std::size_t i = 0; i < e.size(); ++i)
+        e[i] = b * d.z[i];
+    return minimise_along(d, k, e, a_start, -std::numeric_limits<double>::infinity(), o);
 }
 
 // One limit of a profile interval: from the estimate `at` outwards (direction +-1) in steps
