@@ -524,8 +524,12 @@ OutputTable boundary_command(const std::vector<cli::Table>& tables,
                 throw InputError(line_of(table, i) + ": the ratio or '" + outcome_name +
                                  "' is missing");
             std::vector<double> key;
-            for (const auto& g : groups)
+            for (const auto& g : groups) {
                 key.push_back(table.column(g)[i]);
+                if (cli::Table::missing(key.back())) // NaN keys would break the map's order
+                    throw InputError(line_of(table, i) + ": the group column '" + g +
+                                     "' is missing");
+            }
             Group& group = fits[key];
             std::uint8_t y = 0;
             if (columns.at_most) {
@@ -556,12 +560,15 @@ OutputTable boundary_command(const std::vector<cli::Table>& tables,
         out.columns.push_back(c);
     for (const auto& [key, g] : fits) {
         analysis::BoundaryFit f;
-        if (g.censored_early > 0) // the group's outcome at by_time is not known
+        if (g.censored_early > 0) { // the group's outcome at by_time is not known
             f.message = std::to_string(g.censored_early) + " runs censored before --by-time " +
                         cli::format_number(*columns.by_time) + " (the first " + g.first_early +
                         "): their outcome then is unknown (extend them, or choose a smaller T)";
-        else
+            f.n = static_cast<long>(g.x.size()) + g.censored_early;
+            f.n_low_side = static_cast<long>(std::count(g.y.begin(), g.y.end(), 1));
+        } else {
             f = analysis::fit_logistic_boundary(g.x, g.y, options);
+        }
         std::vector<Field> row(key.begin(), key.end());
         row.push_back(f.n);
         row.push_back(f.n_low_side);

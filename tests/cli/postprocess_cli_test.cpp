@@ -451,6 +451,7 @@ TEST_F(PostprocessCli, BoundaryReadsRecordsAtAHorizonAndAnyZeroOneOutcome) {
         rows.push_back(tab_fields(line));
     ASSERT_EQ(rows.size(), 2u);
     EXPECT_EQ(rows[0][0], "0.5");
+    EXPECT_EQ(rows[0][2], "1"); // the run counts, though its outcome at T is unknown
     EXPECT_EQ(rows[0][10], "invalid_input");
     EXPECT_EQ(rows[1][2], "10");
     EXPECT_EQ(rows[1][3], "6");
