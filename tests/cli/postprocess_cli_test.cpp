@@ -459,8 +459,8 @@ TEST_F(PostprocessCli, BoundaryReadsRecordsAtAHorizonAndAnyZeroOneOutcome) {
     const double x50 = std::stod(rows[1][4]);
     EXPECT_GT(x50, 0.2);
     EXPECT_LT(x50, 0.45);
-    // The same outcomes as a plain 0/1 column, and as log_slope <= -1: the same fit, digit
-    // for digit (the ratio of the records is tau_a / p_a, here exact to print precision).
+    // The same outcomes as a plain 0/1 column, and as log_slope <= -1: the same fit, to 1e-9
+    // relative (the records' ratio is tau_a / p_a, which rounds differently from the plain one).
     for (const std::string args : {"--outcome-column y", "--outcome-column log_slope --outcome-at-most -1"}) {
         const CommandResult p = run("boundary " + args + " " + flow.string());
         ASSERT_EQ(p.code, 0) << p.err;
