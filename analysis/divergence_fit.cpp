@@ -237,122 +237,168 @@ struct Candidate {
 // Start: scan mu_c (log-spaced gaps) and alpha; for each pair the model is linear in
 // (t0, A): solve that weighted least-squares problem (weights 1/tbar^2 approximate the
 // relative residuals, 1/sigma^2 are exact for linear ones) and keep the best chi^2.
-// For one gap mu_c - max(mu), every alpha of the scan with (t0, A) solved by weighted linear
-// least squares; the best of them is offered to `best`.
-void scan_alphas_at_gap(const FitSetup& setup, const DivergenceOptions& options, double gap,
-                        Candidate& best) {
+// One (gap mu_c - max(mu), alpha) with (t0, A) solved by weighted linear least squares,
+// offered to `best`.
+void scan_point(const FitSetup& setup, const DivergenceOptions& options, double gap, double alpha,
+                Candidate& best) {
     const Problem& problem = setup.problem;
     const std::size_t n = problem.mu.size();
-    std::vector<double> x(problem.p());
-    for (int a = 0; a < 30; ++a) {
-        const double alpha = 0.05 * std::pow(options.alpha_max / 0.05, a / 29.0);
-        double s_w = 0, s_u = 0, s_uu = 0, s_y = 0, s_uy = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            const double u = std::pow(problem.mu_max + gap - problem.mu[i], -alpha);
-            // With side errors the start uses their mean (the optimiser picks the side).
-            const double sig = problem.sigma_above.empty()
-                                   ? problem.sigma[i]
-                                   : 0.5 * (problem.sigma[i] + problem.sigma_above[i]);
-            const double w = options.residuals == DivergenceResiduals::relative
-                                 ? 1.0 / (problem.y[i] * problem.y[i])
-                                 : 1.0 / (sig * sig);
-            s_w += w;
-            s_u += w * u;
-            s_uu += w * u * u;
-            s_y += w * problem.y[i];
-            s_uy += w * u * problem.y[i];
-        }
-        double t0 = options.t0_value, A;
-        if (problem.fit_t0) {
-            const double det = s_w * s_uu - s_u * s_u;
-            if (!(std::abs(det) > 0.0))
-                continue;
-            t0 = std::clamp((s_uu * s_y - s_u * s_uy) / det, 0.0, 0.999 * problem.y_min);
-        }
-        A = (s_uy - t0 * s_u) / s_uu;
-        if (!(A > 0.0) || !std::isfinite(A))
-            continue;
-        x[0] = std::log(gap);
-        x[1] = alpha;
-        x[2] = std::clamp(std::log(A), setup.lower[2], setup.upper[2]);
-        if (problem.fit_t0)
-            x[3] = t0 / problem.y_min;
-        best.consider(x, problem.chi2(x.data()));
+    double s_w = 0, s_u = 0, s_uu = 0, s_y = 0, s_uy = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double u = std::pow(problem.mu_max + gap - problem.mu[i], -alpha);
+        // With side errors the start uses their mean (the optimiser picks the side).
+        const double sig = problem.sigma_above.empty()
+                               ? problem.sigma[i]
+                               : 0.5 * (problem.sigma[i] + problem.sigma_above[i]);
+        const double w = options.residuals == DivergenceResiduals::relative
+                             ? 1.0 / (problem.y[i] * problem.y[i])
+                             : 1.0 / (sig * sig);
+        s_w += w;
+        s_u += w * u;
+        s_uu += w * u * u;
+        s_y += w * problem.y[i];
+        s_uy += w * u * problem.y[i];
     }
+    double t0 = options.t0_value;
+    if (problem.fit_t0) {
+        const double det = s_w * s_uu - s_u * s_u;
+        if (!(std::abs(det) > 0.0))
+            return;
+        t0 = std::clamp((s_uu * s_y - s_u * s_uy) / det, 0.0, 0.999 * problem.y_min);
+    }
+    const double A = (s_uy - t0 * s_u) / s_uu;
+    if (!(A > 0.0) || !std::isfinite(A))
+        return;
+    std::vector<double> x(problem.p());
+    x[0] = std::log(gap);
+    x[1] = alpha;
+    x[2] = std::clamp(std::log(A), setup.lower[2], setup.upper[2]);
+    if (problem.fit_t0)
+        x[3] = t0 / problem.y_min;
+    best.consider(x, problem.chi2(x.data()));
+}
+
+// For one gap, every alpha of the scan.
+void scan_alphas_at_gap(const FitSetup& setup, const DivergenceOptions& options, double gap,
+                        Candidate& best) {
+    for (int a = 0; a < 30; ++a)
+        scan_point(setup, options, gap, 0.05 * std::pow(options.alpha_max / 0.05, a / 29.0), best);
+}
+
+// The scan's gaps: 1e-6 to 100 spans of mu, log-spaced.
+double scan_gap(const Problem& problem, int g) {
+    const double span = problem.mu_max - *std::min_element(problem.mu.begin(), problem.mu.end());
+    return span * std::pow(10.0, -6.0 + 8.0 * g / 39.0);
 }
 
 Candidate scan_start(const FitSetup& setup, const DivergenceOptions& options) {
-    const Problem& problem = setup.problem;
-    const double span = problem.mu_max - *std::min_element(problem.mu.begin(), problem.mu.end());
     Candidate best;
     for (int g = 0; g < 40; ++g)
-        scan_alphas_at_gap(setup, options, span * std::pow(10.0, -6.0 + 8.0 * g / 39.0), best);
+        scan_alphas_at_gap(setup, options, scan_gap(setup.problem, g), best);
     return best;
 }
 
-// The chi^2 of the model at ln(mu_c - max mu) = log_gap, minimised over (alpha, ln A[, t0])
-// by BOBYQA from the better of `warm` and scan_start's alpha scan at that gap. x: the full
-// internal vector.
+// chi^2 minimised over the internal coordinates not in `held` (those keep start's values) by
+// BOBYQA from start (Nelder-Mead when one coordinate is free: BOBYQA needs two).
 struct ProfilePoint {
     std::vector<double> x;
     double chi2 = std::numeric_limits<double>::max();
 };
-struct HeldGap {
+struct HeldCoordinates {
     const Problem* problem;
-    double log_gap;
     std::vector<double> full;
+    std::vector<std::size_t> free; // indices into full that the optimiser moves
 };
-double held_gap_objective(unsigned n, const double* v, double* grad, void* data) {
-    auto* held = static_cast<HeldGap*>(data);
+double held_objective(unsigned n, const double* v, double* grad, void* data) {
+    auto* held = static_cast<HeldCoordinates*>(data);
     if (grad)
         std::fill(grad, grad + n, 0.0);
-    held->full[0] = held->log_gap;
-    std::copy(v, v + n, held->full.begin() + 1);
+    for (std::size_t k = 0; k < held->free.size(); ++k)
+        held->full[held->free[k]] = v[k];
     return held->problem->chi2(held->full.data());
 }
 
+ProfilePoint minimise_held(const FitSetup& setup, const Candidate& start,
+                           const std::vector<bool>& held_mask) {
+    const Problem& problem = setup.problem;
+    HeldCoordinates held{&problem, start.x, {}};
+    std::vector<double> lower, upper, v, step;
+    for (std::size_t k = 0; k < problem.p(); ++k) {
+        if (held_mask[k])
+            continue;
+        held.free.push_back(k);
+        lower.push_back(setup.lower[k]);
+        upper.push_back(setup.upper[k]);
+        v.push_back(std::clamp(start.x[k], setup.lower[k], setup.upper[k]));
+        // The trust region's own first steps (as in trust_region): NLopt's default scales
+        // them to the bounds, which for ln A (+-700) is a useless first step.
+        step.push_back(k == 0 ? 0.5 : k == 1 ? 0.25 * std::max(start.x[1], 0.1) : k == 2 ? 0.5 : 0.1);
+    }
+    ProfilePoint out{start.x, start.chi2};
+    if (held.free.empty())
+        return out;
+    const auto n_free = static_cast<unsigned>(held.free.size());
+    nlopt::opt opt(n_free >= 2 ? nlopt::LN_BOBYQA : nlopt::LN_NELDERMEAD, n_free);
+    opt.set_lower_bounds(lower);
+    opt.set_upper_bounds(upper);
+    opt.set_min_objective(held_objective, &held);
+    opt.set_xtol_rel(1e-10);
+    opt.set_ftol_rel(1e-13);
+    opt.set_maxeval(5000);
+    opt.set_initial_step(step);
+    double c = start.chi2;
+    try {
+        opt.optimize(v, c);
+    } catch (const nlopt::roundoff_limited&) {
+    } catch (const std::exception&) {
+        return out;
+    }
+    if (c < start.chi2) {
+        for (std::size_t k = 0; k < held.free.size(); ++k)
+            out.x[held.free[k]] = v[k];
+        out.chi2 = c;
+    }
+    return out;
+}
+
+// The chi^2 of the model at ln(mu_c - max mu) = log_gap, minimised over (alpha, ln A[, t0])
+// from the better of `warm` and the alpha scan at that gap. x: the full internal vector.
 ProfilePoint profile_at(const FitSetup& setup, const DivergenceOptions& options, double log_gap,
                         const std::vector<double>& warm) {
     const Problem& problem = setup.problem;
-    const std::size_t p = problem.p();
     Candidate start;
     std::vector<double> x = warm;
     x[0] = log_gap;
     start.consider(x, problem.chi2(x.data()));
     scan_alphas_at_gap(setup, options, std::exp(log_gap), start);
     start.x[0] = log_gap; // the scan's ln(exp(log_gap)) may differ in the last bit
-    HeldGap held{&problem, log_gap, start.x};
-    nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(p - 1));
-    opt.set_lower_bounds(std::vector<double>(setup.lower.begin() + 1, setup.lower.end()));
-    opt.set_upper_bounds(std::vector<double>(setup.upper.begin() + 1, setup.upper.end()));
-    opt.set_min_objective(held_gap_objective, &held);
-    opt.set_xtol_rel(1e-10);
-    opt.set_ftol_rel(1e-13);
-    opt.set_maxeval(5000);
-    // The trust region's own first steps (as in trust_region): NLopt's default scales them
-    // to the bounds, which for ln A (+-700) is a useless first step.
-    std::vector<double> step{0.25 * std::max(start.x[1], 0.1), 0.5};
-    if (problem.fit_t0)
-        step.push_back(0.1);
-    opt.set_initial_step(step);
-    std::vector<double> v(start.x.begin() + 1, start.x.end());
-    for (std::size_t k = 0; k < v.size(); ++k)
-        v[k] = std::clamp(v[k], setup.lower[k + 1], setup.upper[k + 1]);
-    double c = start.chi2;
-    try {
-        opt.optimize(v, c);
-    } catch (const nlopt::roundoff_limited&) {
-    } catch (const std::exception&) {
-        v.assign(start.x.begin() + 1, start.x.end());
-        c = start.chi2;
+    std::vector<bool> held(problem.p(), false);
+    held[0] = true;
+    return minimise_held(setup, start, held);
+}
+
+// The chi^2 at alpha held, minimised over (ln(mu_c - max mu), ln A[, t0]) -- over (ln A[, t0])
+// when mu_c is held too (fix_mu_c: warm[0] is its gap) -- from the better of `warm` and the
+// scan of gaps at that alpha.
+ProfilePoint profile_alpha_at(const FitSetup& setup, const DivergenceOptions& options,
+                              double alpha, const std::vector<double>& warm) {
+    const Problem& problem = setup.problem;
+    Candidate start;
+    std::vector<double> x = warm;
+    x[1] = alpha;
+    start.consider(x, problem.chi2(x.data()));
+    if (options.fix_mu_c) {
+        scan_point(setup, options, std::exp(warm[0]), alpha, start);
+        start.x[0] = warm[0];
+    } else {
+        for (int g = 0; g < 40; ++g)
+            scan_point(setup, options, scan_gap(problem, g), alpha, start);
     }
-    ProfilePoint out;
-    out.x = start.x;
-    std::copy(v.begin(), v.end(), out.x.begin() + 1);
-    out.chi2 = std::min(c, start.chi2);
-    if (c > start.chi2)
-        out.x = start.x;
-    return out;
+    start.x[1] = alpha;
+    std::vector<bool> held(problem.p(), false);
+    held[1] = true;
+    held[0] = options.fix_mu_c;
+    return minimise_held(setup, start, held);
 }
 
 // Bounded trust region (BOBYQA, Powell 2009) from the start.
@@ -649,6 +695,75 @@ DivergenceFit fit_divergence(std::span<const double> mu, std::span<const double>
 
 namespace flowarrest::analysis {
 
+namespace {
+
+// One limit of a profile interval: from the optimum `best` outwards (direction -1 or +1) in
+// steps of step(inside) until the profile chi^2 passes the threshold or `bound` is reached
+// (open: returns bound), then bisection to `tolerance`. at(value, warm) is the profile point.
+template <class At, class Step>
+double walk_to_threshold(At at, Step step, double best, std::vector<double> warm,
+                         double direction, double bound, double threshold, double tolerance,
+                         bool& open, int& evaluations) {
+    double inside = best;
+    for (;;) {
+        double next = inside + direction * step(inside);
+        if (direction * (next - bound) >= 0)
+            next = bound;
+        const ProfilePoint pp = at(next, warm);
+        ++evaluations;
+        if (pp.chi2 > threshold) {
+            double outside = next;
+            while (std::abs(outside - inside) > tolerance) {
+                const double mid = 0.5 * (inside + outside);
+                const ProfilePoint pm = at(mid, warm);
+                ++evaluations;
+                if (pm.chi2 > threshold) {
+                    outside = mid;
+                } else {
+                    inside = mid;
+                    warm = pm.x;
+                }
+            }
+            return 0.5 * (inside + outside);
+        }
+        warm = pp.x;
+        inside = next;
+        if (next == bound) {
+            open = true;
+            return bound;
+        }
+    }
+}
+
+// The checks both profiles share; the problem set up, or why not (out's status and message).
+template <class Profile>
+bool profile_setup(std::span<const double> mu, std::span<const double> tbar,
+                   std::span<const double> lo, std::span<const double> hi, const DivergenceFit& fit,
+                   double delta_chi2, const DivergenceOptions& options, FitSetup& setup,
+                   std::vector<double>& best, Profile& out) {
+    if (!fit.ok()) {
+        out.status = fit.status;
+        out.message = "no fit to profile: " + fit.message;
+        return false;
+    }
+    if (!(delta_chi2 > 0.0 && std::isfinite(delta_chi2))) {
+        out.message = "delta_chi2 must be finite and > 0";
+        return false;
+    }
+    setup = set_up_problem(mu, tbar, lo, hi, options);
+    if (!setup.error.empty()) {
+        out.message = setup.error;
+        return false;
+    }
+    const Problem& problem = setup.problem;
+    best = {std::log(fit.mu_c - problem.mu_max), fit.alpha, std::log(fit.A)};
+    if (problem.fit_t0)
+        best.push_back(fit.t0 / problem.y_min);
+    return true;
+}
+
+} // namespace
+
 MuCProfile profile_mu_c(std::span<const double> mu, std::span<const double> tbar,
                         std::span<const double> lo, std::span<const double> hi,
                         const DivergenceFit& fit, double delta_chi2,
@@ -659,63 +774,23 @@ MuCProfile profile_mu_c(std::span<const double> mu, std::span<const double> tbar
         out.message = "mu_c is held (fix_mu_c): there is no profile of it";
         return out;
     }
-    if (!fit.ok()) {
-        out.status = fit.status;
-        out.message = "no fit to profile: " + fit.message;
+    FitSetup setup;
+    std::vector<double> best;
+    if (!profile_setup(mu, tbar, lo, hi, fit, delta_chi2, options, setup, best, out))
         return out;
-    }
-    if (!(delta_chi2 > 0.0 && std::isfinite(delta_chi2))) {
-        out.message = "delta_chi2 must be finite and > 0";
-        return out;
-    }
-    const FitSetup setup = set_up_problem(mu, tbar, lo, hi, options);
-    if (!setup.error.empty()) {
-        out.message = setup.error;
-        return out;
-    }
     const Problem& problem = setup.problem;
-    std::vector<double> best{std::log(fit.mu_c - problem.mu_max), fit.alpha, std::log(fit.A)};
-    if (problem.fit_t0)
-        best.push_back(fit.t0 / problem.y_min);
     const ProfilePoint at_best = profile_at(setup, options, best[0], best);
     const double threshold = std::min(problem.chi2(best.data()), at_best.chi2) + delta_chi2;
     ++out.evaluations;
-    // From the optimum outwards in steps of ln(gap) until chi^2 passes the threshold or the
-    // bound is reached (open), then bisection on ln(gap) to 1e-5 (relative gap).
-    auto limit = [&](double direction, double bound, bool& open) {
-        std::vector<double> warm = at_best.x;
-        double inside = best[0];
-        for (;;) {
-            double next = inside + direction * 0.5;
-            if (direction * (next - bound) >= 0)
-                next = bound;
-            const ProfilePoint pp = profile_at(setup, options, next, warm);
-            ++out.evaluations;
-            if (pp.chi2 > threshold) {
-                double outside = next;
-                while (std::abs(outside - inside) > 1e-5) {
-                    const double mid = 0.5 * (inside + outside);
-                    const ProfilePoint pm = profile_at(setup, options, mid, warm);
-                    ++out.evaluations;
-                    if (pm.chi2 > threshold) {
-                        outside = mid;
-                    } else {
-                        inside = mid;
-                        warm = pm.x;
-                    }
-                }
-                return 0.5 * (inside + outside);
-            }
-            warm = pp.x;
-            inside = next;
-            if (next == bound) {
-                open = true;
-                return bound;
-            }
-        }
+    // In ln(gap), steps of 0.5, bisection to 1e-5 (relative gap).
+    auto at = [&](double log_gap, const std::vector<double>& warm) {
+        return profile_at(setup, options, log_gap, warm);
     };
-    const double g_low = limit(-1.0, setup.lower[0], out.low_at_bound);
-    const double g_high = limit(+1.0, setup.upper[0], out.high_open);
+    auto step = [](double) { return 0.5; };
+    const double g_low = walk_to_threshold(at, step, best[0], at_best.x, -1.0, setup.lower[0],
+                                           threshold, 1e-5, out.low_at_bound, out.evaluations);
+    const double g_high = walk_to_threshold(at, step, best[0], at_best.x, +1.0, setup.upper[0],
+                                            threshold, 1e-5, out.high_open, out.evaluations);
     out.low = out.low_at_bound ? problem.mu_max : problem.mu_max + std::exp(g_low);
     out.high = problem.mu_max + std::exp(g_high);
     out.status = FitStatus::ok;
@@ -723,6 +798,47 @@ MuCProfile profile_mu_c(std::span<const double> mu, std::span<const double> tbar
     os << "profile of chi^2 + " << delta_chi2
        << (out.low_at_bound ? "; no lower limit above max(mu)" : "")
        << (out.high_open ? "; no upper limit within 100 spans of mu" : "");
+    out.message = os.str();
+    return out;
+}
+
+AlphaProfile profile_alpha(std::span<const double> mu, std::span<const double> tbar,
+                           std::span<const double> lo, std::span<const double> hi,
+                           const DivergenceFit& fit, double delta_chi2,
+                           const DivergenceOptions& options) {
+    detail::init_gsl();
+    AlphaProfile out;
+    FitSetup setup;
+    std::vector<double> best;
+    if (options.fix_mu_c && options.fix_t0) {
+        out.message = "mu_c and t0 are both held: alpha's profile would leave A alone free; "
+                      "use the standard error";
+        return out;
+    }
+    if (!profile_setup(mu, tbar, lo, hi, fit, delta_chi2, options, setup, best, out))
+        return out;
+    const Problem& problem = setup.problem;
+    const ProfilePoint at_best = profile_alpha_at(setup, options, best[1], best);
+    const double threshold = std::min(problem.chi2(best.data()), at_best.chi2) + delta_chi2;
+    ++out.evaluations;
+    // Steps of a fifth of alpha (at least 0.05: alpha's profile is often flat for decades
+    // above the optimum, where t0 and mu_c grow with it), bisection to 1e-6 max(1, alpha).
+    auto at = [&](double alpha, const std::vector<double>& warm) {
+        return profile_alpha_at(setup, options, alpha, warm);
+    };
+    auto step = [](double alpha) { return std::max(0.05, 0.2 * alpha); };
+    const double tolerance = 1e-6 * std::max(1.0, fit.alpha);
+    out.low = walk_to_threshold(at, step, best[1], at_best.x, -1.0, setup.lower[1], threshold,
+                                tolerance, out.low_at_bound, out.evaluations);
+    out.high = walk_to_threshold(at, step, best[1], at_best.x, +1.0, setup.upper[1], threshold,
+                                 tolerance, out.high_open, out.evaluations);
+    if (out.low_at_bound)
+        out.low = 0.0;
+    out.status = FitStatus::ok;
+    std::ostringstream os;
+    os << "profile of chi^2 + " << delta_chi2
+       << (out.low_at_bound ? "; no lower limit above alpha = 0" : "")
+       << (out.high_open ? "; no upper limit up to alpha_max" : "");
     out.message = os.str();
     return out;
 }

@@ -80,6 +80,25 @@ MuCProfile profile_mu_c(std::span<const double> mu, std::span<const double> tbar
                         const DivergenceFit& fit, double delta_chi2,
                         const DivergenceOptions& options = {});
 
+// Profile-likelihood interval of alpha: the alphas at which chi^2, minimised over mu_c, t0 and
+// A with alpha held (over t0 and A when mu_c is held too, fix_mu_c), rises delta_chi2 above
+// its minimum. alpha, mu_c and t0 trade against one another -- a larger alpha fits as well
+// with a larger mu_c and t0 -- and t0 >= 0 is a bound, so chi^2 is far from quadratic in
+// alpha and the z se of the linearised fit misplaces both limits (docs/statistics.md).
+struct AlphaProfile {
+    double low = 0, high = 0;
+    bool low_at_bound = false; // chi^2 stays below the threshold down to alpha = 0 (low = 0)
+    bool high_open = false;    // ... up to options.alpha_max: no upper limit
+    int evaluations = 0;
+    FitStatus status = FitStatus::invalid_input;
+    std::string message;
+    bool ok() const { return status == FitStatus::ok; }
+};
+AlphaProfile profile_alpha(std::span<const double> mu, std::span<const double> tbar,
+                           std::span<const double> tbar_lo, std::span<const double> tbar_hi,
+                           const DivergenceFit& fit, double delta_chi2,
+                           const DivergenceOptions& options = {});
+
 // Points past the divergence (docs/statistics.md, "Points past the divergence"). Above mu_c
 // few runs arrest, and those that do arrest early, so the mean of the arrested runs falls
 // again; one such point makes the monotone model fit badly everywhere. A point is excluded

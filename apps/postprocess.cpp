@@ -120,6 +120,8 @@ void add_options(PostprocessOptions& o) {
         "hold mu_c and fit alpha, t0, A: one value for every group, or GROUP=VALUE,... "
         "per group (e.g. 1=0.355,0.065=0.224); points at or above it are left out")(
         "ci-level", po::value<double>()->default_value(0.95), "level of tbar_lo/tbar_hi")(
+        "pdg-scale", "with weights, widen the standard errors by sqrt(max(1, chi^2/dof)) and "
+                     "the profile thresholds by max(1, chi^2/dof) (the PDG scale factor)")(
         "keep-all", "fit every point, also those past the divergence (--min-arrested-fraction)")(
         "min-arrested-fraction", po::value<double>()->default_value(0.5),
         "leave out points where fewer runs than this fraction arrested (0 = off); points "
@@ -314,6 +316,7 @@ postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::
     columns.arrested = vm["arrested-count-column"].as<std::string>();
     postprocess::PowerlawScreen screen;
     screen.keep_all = vm.count("keep-all") > 0;
+    screen.pdg_scale = vm.count("pdg-scale") > 0;
     if (vm.count("fix-mu-c"))
         parse_fixed_mu_c(vm["fix-mu-c"].as<std::string>(), screen);
     screen.options.min_arrested_fraction = vm["min-arrested-fraction"].as<double>();
@@ -325,6 +328,8 @@ postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::
     comment << " residuals=" << residuals;
     if (options.side_errors)
         comment << " side_errors=1";
+    if (screen.pdg_scale)
+        comment << " pdg_scale=1";
     if (screen.keep_all)
         comment << " keep_all=1";
     else

@@ -363,7 +363,7 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
     for (const char* c :
          {"n", "mu_c", "se_mu_c", "alpha", "se_alpha", "t0", "se_t0", "A", "se_A", "chi2",
           "reduced_chi2", "dof", "residuals", "weighted", "status", "message", "excluded",
-          "fit_ok", "mu_c_lo", "mu_c_hi"})
+          "fit_ok", "mu_c_lo", "mu_c_hi", "alpha_lo", "alpha_hi"})
         out.columns.push_back(c);
     const bool counts = table.find(columns.runs) >= 0 && table.find(columns.arrested) >= 0;
     for (const auto& [key, value] : screen.fixed_mu_c)
@@ -448,32 +448,44 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
             row.insert(row.end(),
                        {std::string(to_string(fit.residuals)), static_cast<long>(fit.weighted),
                         std::string(to_string(fit.status)), fit.message, excluded, 0L,
-                        Undefined{}, Undefined{}});
+                        Undefined{}, Undefined{}, Undefined{}, Undefined{}});
             out.rows.push_back(std::move(row));
             continue;
         }
         // The profile-likelihood interval of mu_c at the fit's level: chi^2 + z^2 with
         // absolute weights, z^2 chi^2/dof without (the errors' scale is then unknown, as for
         // the standard errors). No upper limit: NA.
+        // alpha's likewise (with mu_c held when it is): no lower limit above 0 gives 0.
         analysis::MuCProfile profile;
-        if (fit.ok() && fit.dof > 0 && !group_options.fix_mu_c) {
+        analysis::AlphaProfile alpha_profile;
+        // With --pdg-scale and weights, chi^2/dof above 1 widens both (the PDG scale factor).
+        const double scale = !fit.weighted          ? fit.reduced_chi2
+                             : screen.pdg_scale && fit.dof > 0 ? std::max(1.0, fit.reduced_chi2)
+                                                              : 1.0;
+        if (fit.ok() && fit.dof > 0) {
             const double z = analysis::detail::normal_quantile(0.5 + 0.5 * options.confidence);
-            const double delta = z * z * (fit.weighted ? 1.0 : fit.reduced_chi2);
-            if (delta > 0)
+            const double delta = z * z * scale;
+            if (delta > 0 && !group_options.fix_mu_c)
                 profile = analysis::profile_mu_c(m, y, lo, hi, fit, delta, group_options);
+            if (delta > 0 && !(group_options.fix_mu_c && group_options.fix_t0))
+                alpha_profile = analysis::profile_alpha(m, y, lo, hi, fit, delta, group_options);
         }
         const bool se = fit.std_errors_defined;
+        const double se_scale = fit.weighted ? std::sqrt(scale) : 1.0; // unweighted: in se
         row.insert(row.end(),
                    {static_cast<long>(m.size()), fit.mu_c,
-                    number_or_undefined(se && !group_options.fix_mu_c, fit.se_mu_c), fit.alpha,
-                    number_or_undefined(se, fit.se_alpha), fit.t0,
-                    number_or_undefined(se && !options.fix_t0, fit.se_t0), fit.A,
-                    number_or_undefined(se, fit.se_A), fit.chi2,
+                    number_or_undefined(se && !group_options.fix_mu_c, se_scale * fit.se_mu_c),
+                    fit.alpha, number_or_undefined(se, se_scale * fit.se_alpha), fit.t0,
+                    number_or_undefined(se && !options.fix_t0, se_scale * fit.se_t0), fit.A,
+                    number_or_undefined(se, se_scale * fit.se_A), fit.chi2,
                     number_or_undefined(fit.dof > 0, fit.reduced_chi2), static_cast<long>(fit.dof),
                     std::string(to_string(fit.residuals)), static_cast<long>(fit.weighted),
                     std::string(to_string(fit.status)), fit.message, excluded,
                     static_cast<long>(fit.ok()), number_or_undefined(profile.ok(), profile.low),
-                    number_or_undefined(profile.ok() && !profile.high_open, profile.high)});
+                    number_or_undefined(profile.ok() && !profile.high_open, profile.high),
+                    number_or_undefined(alpha_profile.ok(), alpha_profile.low),
+                    number_or_undefined(alpha_profile.ok() && !alpha_profile.high_open,
+                                        alpha_profile.high)});
         out.rows.push_back(std::move(row));
     }
     return out;

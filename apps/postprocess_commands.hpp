@@ -70,6 +70,9 @@ struct PowerlawScreen {
     // (fixed_mu_c_all); the points at or above it are left out of that group's fit.
     std::map<double, double> fixed_mu_c;
     std::optional<double> fixed_mu_c_all;
+    // --pdg-scale: with weights, the profile thresholds times max(1, chi^2/dof) and the
+    // standard errors times its root (the PDG scale factor; the campaign's intervals).
+    bool pdg_scale = false;
 };
 // Points past the divergence are left out of each group's fit, with one line per point on
 // stderr, and listed in the column 'excluded'.

@@ -33,6 +33,7 @@ struct FrictionRow {
     bool has_fit = false;
     double mu_c = 0, mu_c_err = 0, alpha = 0, alpha_err = 0, t0 = 0;
     double mu_c_lo = std::nan(""), mu_c_hi = std::nan(""); // profile interval (NA: none)
+    double alpha_lo = std::nan(""), alpha_hi = std::nan(""); // likewise
     bool errors_defined = false;
     long n_runs = 0, n_arrested = 0;
     std::vector<Group> groups;
@@ -83,6 +84,10 @@ std::map<double, FrictionRow> read_rows(const std::vector<std::string>& files) {
                 if (t.find("mu_c_lo") >= 0 && t.find("mu_c_hi") >= 0) {
                     r.mu_c_lo = t.column("mu_c_lo")[i];
                     r.mu_c_hi = t.column("mu_c_hi")[i];
+                }
+                if (t.find("alpha_lo") >= 0 && t.find("alpha_hi") >= 0) {
+                    r.alpha_lo = t.column("alpha_lo")[i];
+                    r.alpha_hi = t.column("alpha_hi")[i];
                 }
             }
         } else if (t.find("tau_a") >= 0 && t.find("n_arrested") >= 0) { // ensemble output
@@ -150,7 +155,7 @@ std::vector<cli::Field> table_row(double mu_s, const FrictionRow& r) {
     const auto [lo, hi] = bracket(r.groups);
     row.push_back(is_undefined(lo) ? cli::Field{cli::Undefined{}} : cli::Field{lo});
     row.push_back(is_undefined(hi) ? cli::Field{cli::Undefined{}} : cli::Field{hi});
-    for (double v : {r.mu_c_lo, r.mu_c_hi})
+    for (double v : {r.mu_c_lo, r.mu_c_hi, r.alpha_lo, r.alpha_hi})
         row.push_back(r.has_fit && !is_undefined(v) ? cli::Field{v} : cli::Field{cli::Undefined{}});
     return row;
 }
@@ -176,7 +181,8 @@ int body(int argc, char** argv) {
                "ensemble rows; mu_c_bracket_lo/hi: the model-free bracket of mu_c, the measured\n"
                "mu at the largest ratio where at least half the runs arrested by t_max and at\n"
                "the next larger one, where fewer did; mu_c_lo/hi: powerlaw's profile-likelihood\n"
-               "interval of mu_c (NA: no upper limit, or an older powerlaw table).\n\n"
+               "interval of mu_c, alpha_lo/hi that of alpha (NA: no upper limit, or an older\n"
+               "powerlaw table).\n\n"
             << options;
         return cli::kExitOk;
     }
@@ -197,7 +203,7 @@ int body(int argc, char** argv) {
     out.columns = {"mu_s",      "mu_c",           "mu_c_err",       "phi_c",
                    "phi_c_err", "alpha",          "alpha_err",      "t0",
                    "n_runs",    "n_arrested",     "mu_c_bracket_lo", "mu_c_bracket_hi",
-                   "mu_c_lo",   "mu_c_hi"};
+                   "mu_c_lo",   "mu_c_hi",        "alpha_lo",       "alpha_hi"};
     for (const auto& [mu_s, r] : rows)
         out.rows.push_back(table_row(mu_s, r));
     const std::string text = format == Format::tsv

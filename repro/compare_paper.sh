@@ -6,7 +6,8 @@
 # error <= 50%; phi_c within 0.01 of the PRL. The model-free bracket of mu_c (tabulate's
 # mu_c_bracket_lo/hi: the measured mu where at least half the runs arrested by t_max, and at
 # the next ratio, where fewer did) is shown beside the fit, and so is the profile-likelihood
-# interval of mu_c (tabulate's mu_c_lo/hi, docs/statistics.md) when the table has it.
+# interval of mu_c (tabulate's mu_c_lo/hi, docs/statistics.md) when the table has it, and
+# alpha's (alpha_lo/hi).
 # PRL values: mu_c = 0.35 (mu_s = 1), ~0.25 (0.065), ~0.12 (0.001); phi_c = 0.59 (1), 0.64
 # (0.001) (text and Fig. 5; 0.065 read "in between"); alpha ~ 1 at the ends, > 1 between
 # (Fig. 5b: read as 1 at mu_s = 0.001 and 1; at 0.065 "> 1").
@@ -64,6 +65,18 @@ function in_range(v, lo, hi) { return (v >= lo && v <= hi) ? "yes" : sprintf("no
             100 * ale / (al > 0 ? al : 1), (ale <= 0.5 * al ? "met" : "missed")
     else
         printf "| alpha | %s | %s | relative error <= 50%% | not determined | -- | missed |\n", key, (key == "0.065" ? "> 1" : "~1")
+    # alpha's profile-likelihood interval (alpha_lo/hi of powerlaw): its relative error is
+    # the half-length over alpha; no upper limit: not determined from above.
+    if ("alpha_lo" in col && num(al) && num($col["alpha_lo"])) {
+        xl = $col["alpha_lo"]; xh = $col["alpha_hi"]
+        if (num(xh))
+            printf "| alpha, profile interval | %s | %s | relative error <= 50%% | %.2f [%.2f, %.2f] | %s | %.0f%%: %s |\n", key, (key == "0.065" ? "> 1" : "~1"),
+                al, xl, xh, (key == "0.065" ? (xl > 1 ? "> 1: yes" : "> 1 not shown") : ((1 >= xl && 1 <= xh) ? "1 inside: yes" : "1 outside")),
+                100 * (xh - xl) / 2 / (al > 0 ? al : 1), ((xh - xl) / 2 <= 0.5 * al ? "met" : "missed")
+        else
+            printf "| alpha, profile interval | %s | %s | relative error <= 50%% | %.2f [%.2f, no upper limit] | %s | missed |\n", key, (key == "0.065" ? "> 1" : "~1"),
+                al, xl, (key == "0.065" ? (xl > 1 ? "> 1: yes" : "> 1 not shown") : (xl <= 1 ? "1 inside: yes" : "1 outside"))
+    }
     printf "| runs (arrested) | %s | >= 1e3 per point | -- | %s (%s) | -- | -- |\n", key, $col["n_runs"], $col["n_arrested"]
 }
 BEGIN {

@@ -247,6 +247,153 @@ TEST(DivergenceFit, ProfileOfNoFitOrABadThresholdIsRefused) {
     EXPECT_TRUE(profile_mu_c(p.mu, p.tbar, {}, {}, fit, 3.84).ok());
 }
 
+// The profile interval of alpha (profile_alpha): against scipy on the same points, with mu_c
+// free and held; and its level where alpha, mu_c and t0 trade against one another.
+TEST(DivergenceFit, AlphaProfileMatchesScipyWithMuCFreeAndHeld) {
+    const auto data = read_tsv(data_path("divergence_points.tsv"));
+    const auto ref = read_tsv(data_path("divergence_alpha_profile.ref.tsv"));
+    ASSERT_EQ(ref.rows.size(), 2u);
+    for (const auto& row : ref.rows) {
+        DivergenceOptions options;
+        if (row[0] != "free") {
+            options.fix_mu_c = true;
+            options.mu_c_value = std::stod(row[0]);
+        }
+        const auto fit = fit_divergence(data.column("mu"), data.column("tbar"),
+                                        data.column("tbar_lo"), data.column("tbar_hi"), options);
+        ASSERT_TRUE(fit.ok()) << fit.message;
+        EXPECT_LT(rel(fit.alpha, std::stod(row[2])), 1e-6) << row[0];
+        const auto profile =
+            profile_alpha(data.column("mu"), data.column("tbar"), data.column("tbar_lo"),
+                          data.column("tbar_hi"), fit, std::stod(row[1]), options);
+        ASSERT_TRUE(profile.ok()) << profile.message;
+        EXPECT_FALSE(profile.low_at_bound || profile.high_open) << row[0];
+        // scipy's least_squares per held alpha from 30 starts and brentq to 1e-12; ours
+        // bisects to 1e-6: 1e-5 relative.
+        EXPECT_LT(rel(profile.low, std::stod(row[3])), 1e-5) << row[0];
+        EXPECT_LT(rel(profile.high, std::stod(row[4])), 1e-5) << row[0];
+        std::printf("mu_c %s: alpha %.6f, profile [%.8f, %.8f], scipy [%s, %s], z se %.6f\n",
+                    row[0].c_str(), fit.alpha, profile.low, profile.high, row[3].c_str(),
+                    row[4].c_str(), 1.959963984540054 * fit.se_alpha);
+    }
+}
+
+TEST(DivergenceFit, AlphaProfileIsTheLinearisedOneWhenChi2IsQuadratic) {
+    // The precise means of ProfileIntervalIsTheLinearisedOneWhenChi2IsQuadratic: the limits
+    // sit at alpha -+ z se to within 5%.
+    const double z = 1.959963984540054, sigma = 0.0005;
+    const std::vector<double> mu{0.10, 0.15, 0.20, 0.25, 0.28, 0.30, 0.32, 0.34};
+    auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
+    std::vector<double> lo, hi;
+    for (double y : p.tbar) {
+        lo.push_back(y * std::exp(-z * sigma));
+        hi.push_back(y * std::exp(z * sigma));
+    }
+    const auto fit = fit_divergence(p.mu, p.tbar, lo, hi);
+    ASSERT_TRUE(fit.ok()) << fit.message;
+    const auto profile = profile_alpha(p.mu, p.tbar, lo, hi, fit, z * z);
+    ASSERT_TRUE(profile.ok()) << profile.message;
+    EXPECT_NEAR(fit.alpha - profile.low, z * fit.se_alpha, 0.05 * z * fit.se_alpha);
+    EXPECT_NEAR(profile.high - fit.alpha, z * fit.se_alpha, 0.05 * z * fit.se_alpha);
+}
+
+TEST(DivergenceFit, AlphaProfileKeepsItsLevelNearTheDivergence) {
+    // profile_coverage's law and points (mu_c 0.40, alpha 1, t0 2000, A 300, 15% noise on
+    // each mean, the top point 0.006 below mu_c). Counted: how often the profile interval
+    // and alpha -+ z se cover alpha = 1.
+    const double z = 1.959963984540054, sigma = 0.15;
+    const std::vector<double> mu{0.15, 0.245, 0.30, 0.34, 0.36, 0.377, 0.394};
+    std::mt19937_64 rng(29);
+    std::normal_distribution<double> noise(0.0, sigma);
+    int fitted = 0, profile_covers = 0, wald_covers = 0, open = 0;
+    for (int k = 0; k < 200; ++k) {
+        auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
+        std::vector<double> lo, hi;
+        for (auto& y : p.tbar) {
+            y *= std::exp(noise(rng));
+            lo.push_back(y * std::exp(-z * sigma));
+            hi.push_back(y * std::exp(z * sigma));
+        }
+        const auto fit = fit_divergence(p.mu, p.tbar, lo, hi);
+        if (!fit.ok() || !fit.std_errors_defined)
+            continue;
+        const auto profile = profile_alpha(p.mu, p.tbar, lo, hi, fit, z * z);
+        EXPECT_TRUE(profile.ok()) << profile.message;
+        if (!profile.ok())
+            continue;
+        EXPECT_LE(profile.low, fit.alpha * (1 + 1e-9));
+        EXPECT_GE(profile.high, fit.alpha * (1 - 1e-9));
+        ++fitted;
+        open += profile.high_open;
+        profile_covers += profile.low <= 1.0 && 1.0 <= profile.high;
+        wald_covers += std::abs(fit.alpha - 1.0) <= z * fit.se_alpha;
+    }
+    std::printf("alpha near the divergence: profile covers %d (%d open above), z se %d, of %d\n",
+                profile_covers, open, wald_covers, fitted);
+    ASSERT_GE(fitted, 180);
+    // 95% nominal; binomial sd 1.5% at 200 sets: 0.91 is more than 2 sd below.
+    EXPECT_GT(profile_covers, 0.91 * fitted);
+    EXPECT_LT(profile_covers, 0.995 * fitted);
+}
+
+TEST(DivergenceFit, AlphaProfileRefusesWhatItCannotProfile) {
+    const std::vector<double> mu{0.1, 0.2, 0.3, 0.35, 0.38};
+    const auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
+    const auto fit = fit_divergence(p.mu, p.tbar);
+    ASSERT_TRUE(fit.ok()) << fit.message;
+    EXPECT_EQ(profile_alpha(p.mu, p.tbar, {}, {}, fit, 0.0).status, FitStatus::invalid_input);
+    EXPECT_EQ(profile_alpha(p.mu, p.tbar, {}, {}, fit, NAN).status, FitStatus::invalid_input);
+    DivergenceFit none;
+    EXPECT_FALSE(profile_alpha(p.mu, p.tbar, {}, {}, none, 3.84).ok());
+    // mu_c and t0 both held: only A would be free.
+    DivergenceOptions options;
+    options.fix_mu_c = true;
+    options.mu_c_value = 0.40;
+    options.fix_t0 = true;
+    options.t0_value = 2000.0;
+    const auto held = fit_divergence(p.mu, p.tbar, {}, {}, options);
+    ASSERT_TRUE(held.ok()) << held.message;
+    const auto refused = profile_alpha(p.mu, p.tbar, {}, {}, held, 3.84, options);
+    EXPECT_EQ(refused.status, FitStatus::invalid_input);
+    EXPECT_NE(refused.message.find("both held"), std::string::npos);
+}
+
+TEST(DivergenceFit, AlphaProfileSaysWhenAlphaHasNoUpperLimit) {
+    // Five points far below mu_c with 30% errors: a larger alpha with a larger mu_c and t0
+    // fits as well up to alpha_max, so the interval is open above (and z se says nothing of
+    // that); with mu_c held at the truth and 5% errors the same points bound alpha.
+    const double z = 1.959963984540054, sigma = 0.3;
+    const std::vector<double> mu{0.10, 0.15, 0.20, 0.25, 0.28};
+    const auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
+    std::vector<double> lo, hi;
+    for (double y : p.tbar) {
+        lo.push_back(y * std::exp(-z * sigma));
+        hi.push_back(y * std::exp(z * sigma));
+    }
+    const auto fit = fit_divergence(p.mu, p.tbar, lo, hi);
+    ASSERT_TRUE(fit.ok()) << fit.message;
+    const auto profile = profile_alpha(p.mu, p.tbar, lo, hi, fit, z * z);
+    ASSERT_TRUE(profile.ok()) << profile.message;
+    EXPECT_TRUE(profile.high_open) << profile.high;
+    EXPECT_NE(profile.message.find("no upper limit"), std::string::npos);
+    DivergenceOptions options;
+    options.fix_mu_c = true;
+    options.mu_c_value = 0.40;
+    lo.clear();
+    hi.clear();
+    for (double y : p.tbar) {
+        lo.push_back(y * std::exp(-z * 0.05));
+        hi.push_back(y * std::exp(z * 0.05));
+    }
+    const auto held = fit_divergence(p.mu, p.tbar, lo, hi, options);
+    ASSERT_TRUE(held.ok()) << held.message;
+    const auto bounded = profile_alpha(p.mu, p.tbar, lo, hi, held, z * z, options);
+    ASSERT_TRUE(bounded.ok()) << bounded.message;
+    EXPECT_FALSE(bounded.high_open);
+    EXPECT_LE(bounded.low, 1.0);
+    EXPECT_GE(bounded.high, 1.0);
+}
+
 TEST(DivergenceFit, FixedT0AndNoDegreesOfFreedom) {
     const std::vector<double> mu{0.1, 0.2, 0.25, 0.28};
     const auto p = exact_points(mu, 0.3, 1.0, 0.0, 5.0);

@@ -222,10 +222,82 @@ TEST_F(PostprocessCli, PowerlawLeavesOutPointsPastTheDivergence) {
     ASSERT_EQ(all.code, 0) << all.err;
     EXPECT_EQ(all.err.find("left out"), std::string::npos) << all.err;
     EXPECT_NE(all.out.find("\tdegenerate\t"), std::string::npos) << all.out; // kept: wrecked
-    EXPECT_NE(all.out.find("\tnone\t0\tNA\tNA\n"), std::string::npos) << all.out;
+    EXPECT_NE(all.out.find("\tnone\t0\tNA\tNA\tNA\tNA\n"), std::string::npos) << all.out;
     const CommandResult bad = run("powerlaw --min-arrested-fraction 2 " + in.string());
     EXPECT_EQ(bad.code, 2);
     EXPECT_NE(bad.err.find("--min-arrested-fraction"), std::string::npos) << bad.err;
+}
+
+// --pdg-scale: where the points scatter more than their intervals say (chi^2/dof > 1), the
+// standard errors grow by sqrt(chi^2/dof) and both profile intervals widen; where they do not
+// (chi^2/dof < 1) nothing changes.
+TEST_F(PostprocessCli, PowerlawPdgScaleWidensOnlyWhatTheScatterDisowns) {
+    auto points = [&](const std::string& name, double scatter) {
+        std::ostringstream t;
+        t << "mu_s\tmu\ttbar\ttbar_lo\ttbar_hi\n";
+        for (int k = 0; k < 9; ++k) {
+            const double mu = 0.15 + 0.025 * k; // up to 0.35
+            const double tbar =
+                (2000.0 + 300.0 / (0.40 - mu)) * std::exp(k % 2 == 0 ? scatter : -scatter);
+            t << "1\t" << mu << "\t" << tbar << "\t" << tbar * std::exp(-1.96 * 0.05) << "\t"
+              << tbar * std::exp(1.96 * 0.05) << "\n";
+        }
+        return file(name, t.str());
+    };
+    auto text = [](const std::string& out, const std::string& name) {
+        std::istringstream lines(out);
+        std::string line, header;
+        while (std::getline(lines, line))
+            if (!line.empty() && line[0] != '#') {
+                if (header.empty()) {
+                    header = line;
+                    continue;
+                }
+                break;
+            }
+        auto split = [](const std::string& s) {
+            std::vector<std::string> f;
+            std::istringstream in(s);
+            for (std::string x; std::getline(in, x, '\t');)
+                f.push_back(x);
+            return f;
+        };
+        const auto h = split(header), v = split(line);
+        for (std::size_t i = 0; i < h.size() && i < v.size(); ++i)
+            if (h[i] == name)
+                return v[i];
+        ADD_FAILURE() << name << " not in " << out;
+        return std::string("0");
+    };
+    auto column = [&](const std::string& out, const std::string& name) {
+        return std::stod(text(out, name));
+    };
+    // 15% alternating scatter on 5% errors: chi^2/dof ~ 9.
+    const fs::path noisy = points("noisy.tsv", 0.15);
+    const CommandResult plain = run("powerlaw " + noisy.string());
+    const CommandResult scaled = run("powerlaw --pdg-scale " + noisy.string());
+    ASSERT_EQ(plain.code, 0) << plain.err;
+    ASSERT_EQ(scaled.code, 0) << scaled.err;
+    EXPECT_NE(scaled.out.find("pdg_scale=1"), std::string::npos);
+    const double s = column(plain.out, "reduced_chi2");
+    ASSERT_GT(s, 2.0);
+    EXPECT_EQ(column(plain.out, "mu_c"), column(scaled.out, "mu_c")); // the fit is the same
+    EXPECT_NEAR(column(scaled.out, "se_mu_c") / column(plain.out, "se_mu_c"), std::sqrt(s),
+                1e-9 * std::sqrt(s));
+    EXPECT_NEAR(column(scaled.out, "se_alpha") / column(plain.out, "se_alpha"), std::sqrt(s),
+                1e-9 * std::sqrt(s));
+    EXPECT_LT(column(scaled.out, "mu_c_lo"), column(plain.out, "mu_c_lo"));
+    EXPECT_LT(column(scaled.out, "alpha_lo"), column(plain.out, "alpha_lo"));
+    // No scatter beyond the intervals (chi^2 = 0 up to the fit's tolerance): the same table
+    // (alpha_hi is NA in both: 5% errors on these points leave alpha open above).
+    const fs::path clean = points("clean.tsv", 0.0);
+    const CommandResult a = run("powerlaw " + clean.string());
+    const CommandResult b = run("powerlaw --pdg-scale " + clean.string());
+    ASSERT_EQ(a.code, 0) << a.err;
+    ASSERT_EQ(b.code, 0) << b.err;
+    ASSERT_LT(column(a.out, "reduced_chi2"), 1.0);
+    for (const char* c : {"se_mu_c", "se_alpha", "mu_c_lo", "mu_c_hi", "alpha_lo", "alpha_hi"})
+        EXPECT_EQ(text(a.out, c), text(b.out, c)) << c;
 }
 
 // --fix-mu-c: mu_c held per group (GROUP=VALUE,...) or for all; the points at or above it
@@ -324,7 +396,7 @@ TEST_F(PostprocessCli, EnsemblePipesIntoPowerlaw) {
     EXPECT_NE(
         table.find(
             "mu_s\tmu_c\tmu_c_err\tphi_c\tphi_c_err\talpha\talpha_err\tt0\tn_runs\tn_arrested\t"
-            "mu_c_bracket_lo\tmu_c_bracket_hi\tmu_c_lo\tmu_c_hi\n"),
+            "mu_c_bracket_lo\tmu_c_bracket_hi\tmu_c_lo\tmu_c_hi\talpha_lo\talpha_hi\n"),
         std::string::npos);
     // The profile interval of mu_c holds the estimate, and at mu_s = 1 the truth 0.35.
     {
@@ -338,8 +410,13 @@ TEST_F(PostprocessCli, EnsemblePipesIntoPowerlaw) {
             std::istringstream fields(line);
             for (std::string x; std::getline(fields, x, '\t');)
                 f.push_back(x);
-            ASSERT_EQ(f.size(), 14u) << line;
+            ASSERT_EQ(f.size(), 16u) << line;
             EXPECT_EQ(f[11], "NA") << line; // no upper end of the bracket: every run arrested
+            // alpha's profile interval holds alpha (its upper end may be open: NA).
+            EXPECT_LE(std::stod(f[14]), std::stod(f[5])) << line;
+            if (f[15] != "NA") {
+                EXPECT_GE(std::stod(f[15]), std::stod(f[5])) << line;
+            }
             if (f[12] == "NA" || f[13] == "NA")
                 continue;
             EXPECT_LE(std::stod(f[12]), std::stod(f[1])) << line;
@@ -417,7 +494,7 @@ TEST_F(PostprocessCli, TabulateBracketsMuCFromTheOutcomesAlone) {
                             (dir_ / "table.tsv").string();
     ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
     const std::string table = slurp(dir_ / "table.tsv");
-    EXPECT_NE(table.find("\t50\t23\t0.31\t0.41\tNA\tNA\n"), std::string::npos) << table;
+    EXPECT_NE(table.find("\t50\t23\t0.31\t0.41\tNA\tNA\tNA\tNA\n"), std::string::npos) << table;
 }
 } // namespace
 

@@ -348,3 +348,49 @@ write("boundary_sample.ref.tsv",
       [(float(x50_b), float(np.exp(logw_b)), -floor_b, crossing(excess_x50, x50_b, -0.002),
         crossing(excess_x50, x50_b, 0.002), float(np.exp(crossing(excess_logw, logw_b, -0.1))),
         float(np.exp(crossing(excess_logw, logw_b, 0.1))))])
+
+
+# Profile-likelihood interval of alpha (analysis::profile_alpha) on the divergence points,
+# relative residuals: chi^2 minimised over (ln(mu_c - max mu), ln A, t0) with alpha held --
+# over (ln A, t0) when mu_c is held at 0.352 too -- from several starts (a log-spaced scan of
+# gaps), and the two alphas where it rises z^2 above its minimum, by brentq. No rng.
+sig_r = (np.log(hi) - np.log(lo)) / (2 * z)
+span_r = mu.max() - mu.min()
+
+
+def chi2_alpha_held(al, mc_held=None):
+    gaps = [mc_held - mu.max()] if mc_held else np.geomspace(1e-4 * span_r, 10 * span_r, 15)
+    best_c = np.inf
+    for g in gaps:
+        for t_start in (0.0, 0.5 * tbar.min()):
+            u = (mu.max() + g - mu) ** (-al)
+            a_start = max(np.median((tbar - t_start) / u), 1e-300)
+
+            def res(p):
+                lg, la, t = (np.log(g), p[0], p[1]) if mc_held else p
+                return (np.log(t + np.exp(la) * (mu.max() + np.exp(lg) - mu) ** (-al))
+                        - np.log(tbar)) / sig_r
+
+            p0 = [np.log(a_start), t_start] if mc_held else [np.log(g), np.log(a_start), t_start]
+            lb = [-700, 0.0] if mc_held else [np.log(1e-12), -700, 0.0]
+            ub = [700, tbar.min()] if mc_held else [np.log(100 * span_r), 700, tbar.min()]
+            r = optimize.least_squares(res, np.clip(p0, lb, ub), method="trf", bounds=(lb, ub),
+                                       xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=20000)
+            best_c = min(best_c, 2 * r.cost)
+    return best_c
+
+
+rows = []
+for mc_held in (None, 0.352):
+    grid = np.linspace(0.3, 3.0, 28)
+    profile_alpha_grid = [chi2_alpha_held(a, mc_held) for a in grid]
+    k = int(np.argmin(profile_alpha_grid))
+    a_best = optimize.minimize_scalar(lambda a: chi2_alpha_held(a, mc_held),
+                                      bracket=(grid[k - 1], grid[k], grid[k + 1]), tol=1e-10).x
+    c_min = chi2_alpha_held(a_best, mc_held)
+    excess = lambda a: chi2_alpha_held(a, mc_held) - c_min - z * z
+    lo_a = optimize.brentq(excess, grid[0] if excess(grid[0]) > 0 else 1e-8, a_best, xtol=1e-12)
+    hi_a = optimize.brentq(excess, a_best, grid[-1], xtol=1e-12)
+    rows.append(("free" if mc_held is None else mc_held, float(z * z), float(a_best),
+                 float(lo_a), float(hi_a)))
+write("divergence_alpha_profile.ref.tsv", ["mu_c", "delta_chi2", "alpha", "low", "high"], rows)
