@@ -26,15 +26,26 @@ do for [kind in "png pdf"] {
     set logscale x; set xrange [5e-4:2]; set xlabel "mu_s"
     set yrange [0:0.8]; set ylabel "mu_c, phi_c"; set key top left font ",9"
     set title "(a) critical stress ratio and density"
-    plot table using 1:2:3 every ::1 with yerrorbars pt 7 lc rgb "blue" title "mu_c (this run)", \
+    # mu_c with its 95% profile-likelihood interval (columns 13-14; an open upper end to the
+    # top), and with +- se where the table has no profile (older tables).
+    unset datafile missing   # else a row with an NA anywhere in the columns read is skipped
+    plot table using 1:(strcol(2) eq "NA" ? NaN : $2):(strcol(13) eq "NA" ? NaN : $13):(strcol(14) eq "NA" ? 0.8 : $14) every ::1 \
+             with yerrorbars pt 7 lc rgb "blue" title "mu_c, 95% profile (this run)", \
+         table using 1:((strcol(13) eq "NA" || strcol(13) eq "") && strcol(2) ne "NA" ? $2 : NaN):(strcol(3) eq "NA" ? NaN : $3) every ::1 \
+             with yerrorbars pt 7 lc rgb "blue" notitle, \
          table using 1:4:5 every ::1 with yerrorbars pt 6 lc rgb "red" title "phi_c (this run)", \
          $prl_mu using 1:2 with points pt 9 ps 1.5 lc rgb "blue" title "mu_c = 0.35, PRL", \
          $prl_phi using 1:2 with points pt 8 ps 1.5 lc rgb "red" title "phi_c = 0.64 / 0.59, PRL", \
          $boyer using 1:2 with points pt 2 ps 1.3 lc rgb "black" title "Boyer 2011 (mu_1, phi_m) [approx.]", \
          $peyneau using 1:2 with points pt 1 ps 1.3 lc rgb "gray40" title "Peyneau-Roux 2008, mu_s = 0 [approx.]"
-    set yrange [0:*]; set ylabel "alpha"; set title "(b) divergence exponent"; set key top right
-    plot table using 1:6:7 every ::1 with yerrorbars pt 7 lc rgb "dark-green" title "alpha (this run)", \
+    set yrange [0:5]; set ylabel "alpha"; set title "(b) divergence exponent"; set key top left
+    # The profile-likelihood interval (tabulate's alpha_lo/hi, columns 15-16; an open upper
+    # end drawn to the top of the plot), and alpha +- se beside it (older tables: only that).
+    plot table using 1:(strcol(6) eq "NA" ? NaN : $6):(strcol(15) eq "NA" ? NaN : $15):(strcol(16) eq "NA" ? 20 : $16) every ::1 with yerrorbars pt 7 lc rgb "dark-green" \
+             title "alpha, 95% profile (this run)", \
+         table using ($1 * 1.12):(strcol(6) eq "NA" ? NaN : $6):(strcol(7) eq "NA" ? NaN : $7) every ::1 with yerrorbars pt 6 lc rgb "gray50" title "alpha +- se", \
          1 with lines dt 2 lc rgb "black" title "alpha = 1 (PRL, low and high mu_s)"
     unset multiplot
     unset logscale
+    set datafile missing "NA"
 }
