@@ -14,6 +14,8 @@
 # and the medians over runs of the window's median gamma_dot and phi.
 # Usage: bash repro/flow_state.sh [--summary] BIN RUN.tsv...
 set -euo pipefail
+# FLOW_SETTLE: d phi / d ln t below which the collapse from the dilute start has ended.
+settle=${FLOW_SETTLE:-0.02}
 summary=0
 if [ "${1:-}" = --summary ]; then summary=1; shift; fi
 [ $# -ge 2 ] || { echo "usage: flow_state.sh [--summary] BIN RUN.tsv..." >&2; exit 2; }
@@ -34,10 +36,10 @@ stats='
     function median(a, n) { sort(a, n); return (n % 2) ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2 }
 '
 per_run() {
-printf 'mu_s\tratio\tN\tseed\tarrested\tt_end\twindow_samples\tlog_slope\tgamma_dot_median\tphi_median\tphi_log_slope\n'
+printf 'mu_s\tratio\tN\tseed\tarrested\tt_end\twindow_samples\tlog_slope\tgamma_dot_median\tphi_median\tphi_log_slope\tt_peak\tt_settle\n'
 for run in "$@"; do
     series=${run%.tsv}.series.tsv
-    { echo "$columns"; cat "$run"; } | awk -F'\t' -v series="$series" "$stats"'
+    { echo "$columns"; cat "$run"; } | awk -F'\t' -v series="$series" -v settle="$settle" "$stats"'
         NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
         NR == 2 {
             arrested = $c["arrested"]; t_end = arrested ? $c["t_c"] : $c["t_max"]
@@ -47,6 +49,12 @@ for run in "$@"; do
                 split(line, f, "\t")
                 if (f[1] == "t") { for (i = 1; i in f; i++) s[f[i]] = i; continue }
                 t = f[s["t"]] + 0; g = f[s["gamma_dot"]] + 0
+                # The collapse: the largest gamma_dot, and the first step after it where phi
+                # grows by less than settle per e-fold of t (the compaction has become slow).
+                if (g > g_peak) { g_peak = g; t_peak = t; t_settle = ""; t_prev = "" }
+                if (t_peak != "" && t_settle == "" && t_prev != "" && t > t_prev &&
+                    (f[s["phi"]] - phi_prev) / log(t / t_prev) < settle) t_settle = t_prev
+                t_prev = t > 0 ? t : ""; phi_prev = f[s["phi"]] + 0
                 if (t < lo || t > hi || g <= 0) continue
                 n++; x[n] = log(t); y[n] = log(g); gs[n] = g; ph[n] = f[s["phi"]] + 0
             }
@@ -57,8 +65,9 @@ for run in "$@"; do
                 sxy += (x[k] - mx) * (y[k] - my); sxx += (x[k] - mx)^2; sxp += (x[k] - mx) * (ph[k] - mp)
             }
             phi_slope = sxp / sxx
-            printf "%s\t%.4g\t%s\t%s\t%s\t%s\t%d\t%.3f\t%.3g\t%.4f\t%.5f\n", $c["mu_s"], $c["tau_a"] / $c["p_a"],
-                   $c["N"], $c["seed"], arrested, t_end, n, sxy / sxx, median(gs, n), median(ph, n), phi_slope
+            printf "%s\t%.4g\t%s\t%s\t%s\t%s\t%d\t%.3f\t%.3g\t%.4f\t%.5f\t%s\t%s\n", $c["mu_s"], $c["tau_a"] / $c["p_a"],
+                   $c["N"], $c["seed"], arrested, t_end, n, sxy / sxx, median(gs, n), median(ph, n), phi_slope,
+                   t_peak, (t_settle == "" ? "NA" : t_settle)
         }'
 done
 }
@@ -67,16 +76,17 @@ if [ "$summary" = 0 ]; then
     printf '%s\n' "$rows"
     exit 0
 fi
-printf 'mu_s\tratio\tN\truns\tarrested\tslope_median\tslope_min\tslope_max\tslope_above_-1\tgamma_dot_median\tphi_median\tphi_log_slope_median\n'
+printf 'mu_s\tratio\tN\truns\tarrested\tslope_median\tslope_min\tslope_max\tslope_above_-1\tgamma_dot_median\tphi_median\tphi_log_slope_median\tt_peak_median\tt_settle_median\n'
 printf '%s\n' "$rows" | tail -n +2 | sort -t$'\t' -k1,1g -k3,3n -k2,2g | awk -F'\t' "$stats"'
     function flush() {
         if (!n) return
         m = median(sl, n); lo = sl[1]; hi = sl[n]
-        printf "%s\t%s\t%s\t%d\t%d\t%.2f\t%.2f\t%.2f\t%d\t%.3g\t%.4f\t%.4f\n", key_mu, key_r, key_n, n, arr, m, lo, hi,
-               above, median(g, n), median(p, n), median(ps, n)
-        n = 0; arr = 0; above = 0
+        printf "%s\t%s\t%s\t%d\t%d\t%.2f\t%.2f\t%.2f\t%d\t%.3g\t%.4f\t%.4f\t%.4g\t%s\n", key_mu, key_r, key_n, n, arr, m, lo, hi,
+               above, median(g, n), median(p, n), median(ps, n), median(tp, n), (ns ? sprintf("%.4g", median(ts, ns)) : "NA")
+        n = 0; arr = 0; above = 0; ns = 0
     }
     { key = $1 SUBSEP $2 SUBSEP $3
       if (key != last) { flush(); last = key; key_mu = $1; key_r = $2; key_n = $3 }
-      n++; sl[n] = $8; g[n] = $9; p[n] = $10; ps[n] = $11; arr += $5; if ($8 > -1) above++ }
+      n++; sl[n] = $8; g[n] = $9; p[n] = $10; ps[n] = $11; tp[n] = $12; arr += $5; if ($8 > -1) above++
+      if ($13 != "NA") ts[++ns] = $13 }
     END { flush() }'

@@ -98,3 +98,8 @@ add_test(NAME ReproPreset.EveryRunOfTheScaleGetsThePreset
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/repro_preset_test.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:simulate>)
 set_tests_properties(ReproPreset.EveryRunOfTheScaleGetsThePreset PROPERTIES TIMEOUT 300)
+# repro/flow_state.sh (the late flow state and the collapse time) on synthetic runs.
+add_test(NAME FlowState.KnownSlopePeakAndSettleOfASyntheticRun
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/flow_state_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE_DIR:simulate>)
+set_tests_properties(FlowState.KnownSlopePeakAndSettleOfASyntheticRun PROPERTIES TIMEOUT 60)
