@@ -113,7 +113,9 @@ void add_options(PostprocessOptions& o) {
         "unweighted",
         "ignore the CI columns")("residuals", po::value<std::string>()->default_value("relative"),
                                  "relative (ln model - ln tbar, default) or linear (model - tbar)")(
-        "fix-t0", po::value<double>(), "hold t0 at this value")(
+        "fix-t0", po::value<std::string>(),
+        "hold t0 and fit mu_c, alpha, A: one value for every group, or GROUP=VALUE,... per "
+        "group (e.g. 1=794,0.065=1190: the collapse times of flow_state.sh)")(
         "side-errors", "weigh each residual by its interval's side facing the model (for "
                        "asymmetric intervals) instead of half the interval's length")(
         "fix-mu-c", po::value<std::string>(),
@@ -265,17 +267,19 @@ postprocess::OutputTable boundary_table(const po::variables_map& vm,
     return postprocess::boundary_command(tables, columns, options);
 }
 
-// --fix-mu-c VALUE (every group) or GROUP=VALUE,GROUP=VALUE (per group).
-double parse_fix_mu_c_number(const std::string& text, const std::string& whole) {
+// --fix-mu-c and --fix-t0: VALUE (every group) or GROUP=VALUE,GROUP=VALUE (per group).
+double parse_held_number(const std::string& option, const std::string& text,
+                         const std::string& whole) {
     double v = 0;
     if (!cli::parse_number(text, v) || !std::isfinite(v))
-        throw ConfigError("--fix-mu-c: '" + text + "' is not a number (in '" + whole +
+        throw ConfigError(option + ": '" + text + "' is not a number (in '" + whole +
                           "'; expected VALUE or GROUP=VALUE,...)");
     return v;
 }
-void parse_fixed_mu_c(const std::string& text, postprocess::PowerlawScreen& screen) {
+void parse_held(const std::string& option, const std::string& text,
+                postprocess::HeldPerGroup& held) {
     if (text.find('=') == std::string::npos) {
-        screen.fixed_mu_c_all = parse_fix_mu_c_number(text, text);
+        held.all = parse_held_number(option, text, text);
         return;
     }
     std::stringstream items(text);
@@ -283,11 +287,11 @@ void parse_fixed_mu_c(const std::string& text, postprocess::PowerlawScreen& scre
     while (std::getline(items, item, ',')) {
         const auto eq = item.find('=');
         if (eq == std::string::npos)
-            throw ConfigError("--fix-mu-c: '" + item + "' is not GROUP=VALUE (in '" + text + "')");
-        const double group = parse_fix_mu_c_number(item.substr(0, eq), text);
-        const double value = parse_fix_mu_c_number(item.substr(eq + 1), text);
-        if (!screen.fixed_mu_c.emplace(group, value).second)
-            throw ConfigError("--fix-mu-c: group " + item.substr(0, eq) + " is given twice");
+            throw ConfigError(option + ": '" + item + "' is not GROUP=VALUE (in '" + text + "')");
+        const double group = parse_held_number(option, item.substr(0, eq), text);
+        const double value = parse_held_number(option, item.substr(eq + 1), text);
+        if (!held.per_group.emplace(group, value).second)
+            throw ConfigError(option + ": group " + item.substr(0, eq) + " is given twice");
     }
 }
 
@@ -306,10 +310,6 @@ postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::
         "residuals", residuals,
         {{"relative", analysis::DivergenceResiduals::relative},
          {"linear", analysis::DivergenceResiduals::linear}});
-    if (vm.count("fix-t0")) {
-        options.fix_t0 = true;
-        options.t0_value = vm["fix-t0"].as<double>();
-    }
     options.confidence = vm["ci-level"].as<double>();
     options.side_errors = vm.count("side-errors") > 0;
     columns.runs = vm["runs-column"].as<std::string>();
@@ -318,7 +318,9 @@ postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::
     screen.keep_all = vm.count("keep-all") > 0;
     screen.pdg_scale = vm.count("pdg-scale") > 0;
     if (vm.count("fix-mu-c"))
-        parse_fixed_mu_c(vm["fix-mu-c"].as<std::string>(), screen);
+        parse_held("--fix-mu-c", vm["fix-mu-c"].as<std::string>(), screen.fixed_mu_c);
+    if (vm.count("fix-t0"))
+        parse_held("--fix-t0", vm["fix-t0"].as<std::string>(), screen.fixed_t0);
     screen.options.min_arrested_fraction = vm["min-arrested-fraction"].as<double>();
     if (!(screen.options.min_arrested_fraction >= 0.0 &&
           screen.options.min_arrested_fraction <= 1.0))

@@ -366,22 +366,32 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
           "fit_ok", "mu_c_lo", "mu_c_hi", "alpha_lo", "alpha_hi"})
         out.columns.push_back(c);
     const bool counts = table.find(columns.runs) >= 0 && table.find(columns.arrested) >= 0;
-    for (const auto& [key, value] : screen.fixed_mu_c)
-        if (!groups.count(key))
-            throw InputError(table.source + ": --fix-mu-c names " + columns.group + " = " +
-                             cli::format_number(key) + ", which is not in the table");
+    for (const auto* held : {&screen.fixed_mu_c, &screen.fixed_t0})
+        for (const auto& [key, value] : held->per_group)
+            if (!groups.count(key))
+                throw InputError(table.source + ": " +
+                                 (held == &screen.fixed_mu_c ? "--fix-mu-c" : "--fix-t0") +
+                                 " names " + columns.group + " = " + cli::format_number(key) +
+                                 ", which is not in the table");
+    // The held value of this group, or why there is none.
+    auto held_value = [&](const HeldPerGroup& held, const char* option, double key) {
+        const auto it = held.per_group.find(key);
+        if (it == held.per_group.end() && !held.all)
+            throw ConfigError(std::string(option) + " gives no value for " + columns.group +
+                              " = " + cli::format_number(key));
+        return it != held.per_group.end() ? it->second : *held.all;
+    };
     for (const auto& [key, all_rows] : groups) {
         std::vector<std::size_t> rows = all_rows;
         std::string excluded = "none";
         analysis::DivergenceOptions group_options = options;
-        if (screen.fixed_mu_c_all || !screen.fixed_mu_c.empty()) {
-            const auto held = screen.fixed_mu_c.find(key);
-            if (held == screen.fixed_mu_c.end() && !screen.fixed_mu_c_all)
-                throw ConfigError("--fix-mu-c gives no value for " + columns.group + " = " +
-                                  cli::format_number(key));
+        if (screen.fixed_mu_c.any()) {
             group_options.fix_mu_c = true;
-            group_options.mu_c_value =
-                held != screen.fixed_mu_c.end() ? held->second : *screen.fixed_mu_c_all;
+            group_options.mu_c_value = held_value(screen.fixed_mu_c, "--fix-mu-c", key);
+        }
+        if (screen.fixed_t0.any()) {
+            group_options.fix_t0 = true;
+            group_options.t0_value = held_value(screen.fixed_t0, "--fix-t0", key);
         }
         auto leave_out = [&](double m_out, const std::string& reason) {
             std::fprintf(stderr,
@@ -476,7 +486,7 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
                    {static_cast<long>(m.size()), fit.mu_c,
                     number_or_undefined(se && !group_options.fix_mu_c, se_scale * fit.se_mu_c),
                     fit.alpha, number_or_undefined(se, se_scale * fit.se_alpha), fit.t0,
-                    number_or_undefined(se && !options.fix_t0, se_scale * fit.se_t0), fit.A,
+                    number_or_undefined(se && !group_options.fix_t0, se_scale * fit.se_t0), fit.A,
                     number_or_undefined(se, se_scale * fit.se_A), fit.chi2,
                     number_or_undefined(fit.dof > 0, fit.reduced_chi2), static_cast<long>(fit.dof),
                     std::string(to_string(fit.residuals)), static_cast<long>(fit.weighted),

@@ -63,13 +63,19 @@ struct PowerlawColumns {
     std::string runs = "n", arrested = "n_arrested";
     bool use_intervals = true;
 };
+// A parameter held per group (key: the group column's value) or for every group (all).
+struct HeldPerGroup {
+    std::map<double, double> per_group;
+    std::optional<double> all;
+    bool any() const { return all || !per_group.empty(); }
+};
 struct PowerlawScreen {
     bool keep_all = false; // fit every point, past the divergence or not
     analysis::DivergenceScreenOptions options;
-    // --fix-mu-c: mu_c held per group (key: the group column's value) or for every group
-    // (fixed_mu_c_all); the points at or above it are left out of that group's fit.
-    std::map<double, double> fixed_mu_c;
-    std::optional<double> fixed_mu_c_all;
+    // --fix-mu-c: mu_c held; the points at or above it are left out of that group's fit.
+    HeldPerGroup fixed_mu_c;
+    // --fix-t0: t0 held (the end of the collapse measured from the time series, say).
+    HeldPerGroup fixed_t0;
     // --pdg-scale: with weights, the profile thresholds times max(1, chi^2/dof) and the
     // standard errors times its root (the PDG scale factor; the campaign's intervals).
     bool pdg_scale = false;

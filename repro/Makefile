@@ -27,7 +27,7 @@ RUNS := $(foreach r,$(RUNS),$(if $(and $(wildcard $(r)),$(if $(wildcard $(r).exi
 endif
 
 .PHONY: all runs extend clean FORCE print-runs slurm slurm-status
-all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(OUT)/compare.md $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png boundary
+all: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(OUT)/compare.md $(OUT)/fig2.png $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png boundary collapse
 runs: $(RUNS)
 
 # A run depends on its scene file and on a stamp holding the parameters it is run with
@@ -122,6 +122,22 @@ $(OUT)/boundary_flow.tsv: $(OUT)/flow_state.tsv
 	$(BIN)/postprocess boundary --outcome-column log_slope --outcome-at-most $(FLOW_SLOPE) --out $@ $<
 $(OUT)/boundary_arrest.tsv: $(OUT)/runs.tsv
 	$(BIN)/postprocess boundary --by-time $(T_MAX) --out $@ $<
+
+# t0 measured (session 20): the collapse from the dilute start per friction (flow_state.tsv's
+# t_peak and t_settle), and the censored log-normal fit with t0 held at each friction's median
+# t_settle, so that alpha is not traded against a free t0 (docs/statistics.md); the table of
+# record stays table.tsv's free fit.
+.PHONY: collapse
+collapse: $(OUT)/collapse_time.tsv $(OUT)/table_t0.tsv
+$(OUT)/collapse_time.tsv: $(OUT)/flow_state.tsv $(ROOT)/repro/collapse_time.sh
+	bash $(ROOT)/repro/collapse_time.sh $< > $@.tmp
+	mv $@.tmp $@
+$(OUT)/powerlaw_t0.tsv: $(OUT)/ensemble.tsv $(OUT)/flow_state.tsv $(ROOT)/repro/collapse_time.sh
+	$(BIN)/postprocess powerlaw --tbar-column ln_mean --lo-column ln_mean_lo \
+	    --hi-column ln_mean_hi --min-arrested-fraction 0 \
+	    --fix-t0 "$$(bash $(ROOT)/repro/collapse_time.sh --fix-t0 $(OUT)/flow_state.tsv)" --out $@ $<
+$(OUT)/table_t0.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_t0.tsv
+	$(BIN)/tabulate --out $@ $^
 
 # Fig. 2: gamma_dot(t) and phi(t) of seed 1 at every stress of one friction, with the scene's
 # arrest threshold (FIG2_THRESHOLD of the scale, else the scene's gamma-dot-min, else

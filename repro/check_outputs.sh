@@ -10,7 +10,8 @@ for f in fig2 fig3 fig4 fig5; do
         if [ ! -s "$out/$f.$ext" ]; then echo "check_outputs: missing or empty $out/$f.$ext" >&2; status=1; fi
     done
 done
-for f in table.tsv table.md ensemble.tsv powerlaw.tsv runs.tsv flow_state.tsv boundary_flow.tsv boundary_arrest.tsv; do
+for f in table.tsv table.md ensemble.tsv powerlaw.tsv runs.tsv flow_state.tsv boundary_flow.tsv boundary_arrest.tsv \
+         collapse_time.tsv powerlaw_t0.tsv table_t0.tsv; do
     if [ ! -s "$out/$f" ]; then echo "check_outputs: missing or empty $out/$f" >&2; status=1; fi
 done
 frictions=$(tail -n +3 "$out/table.tsv" | wc -l)

@@ -65,7 +65,7 @@ function in_range(v, lo, hi) { return (v >= lo && v <= hi) ? "yes" : sprintf("no
             100 * ale / (al > 0 ? al : 1), (ale <= 0.5 * al ? "met" : "missed")
     else
         printf "| alpha | %s | %s | relative error <= 50%% | not determined | -- | missed |\n", key, (key == "0.065" ? "> 1" : "~1")
-    # alpha's profile-likelihood interval (alpha_lo/hi of powerlaw): its relative error is
+    # The profile-likelihood interval of alpha (alpha_lo/hi of powerlaw): its relative error is
     # the half-length over alpha; no upper limit: not determined from above.
     if ("alpha_lo" in col && num(al) && num($col["alpha_lo"])) {
         xl = $col["alpha_lo"]; xh = $col["alpha_hi"]

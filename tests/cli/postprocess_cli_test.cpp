@@ -303,6 +303,50 @@ TEST_F(PostprocessCli, PowerlawPdgScaleWidensOnlyWhatTheScatterDisowns) {
 // --fix-mu-c: mu_c held per group (GROUP=VALUE,...) or for all; the points at or above it
 // are left out and named; the fit gives alpha and no mu_c error or profile; a group without
 // a value, a group not in the table and text that is not a number are usage errors.
+// --fix-t0 per group (GROUP=VALUE,...), as --fix-mu-c: exact points with t0 = 100 and 300 at the
+// two frictions, each held at its truth, give mu_c and alpha to the optimiser's tolerance and no
+// t0 error; a group without a value, or a value for a group not in the table, is refused.
+TEST_F(PostprocessCli, PowerlawHoldsT0PerGroup) {
+    std::ostringstream t;
+    t.precision(17);
+    t << "mu_s\tmu\ttbar\n";
+    for (const auto& [mu_s, mu_c, t0] : {std::tuple{0.001, 0.13, 100.0}, std::tuple{1.0, 0.36, 300.0}})
+        for (int k = 0; k < 7; ++k) {
+            const double mu = mu_c * (0.4 + 0.09 * k);
+            t << mu_s << "\t" << mu << "\t" << t0 + 20.0 * std::pow(mu_c - mu, -1.0) << "\n";
+        }
+    const fs::path in = file("held_t0.tsv", t.str());
+    const CommandResult p = run("powerlaw --unweighted --fix-t0 0.001=100,1=300 " + in.string());
+    ASSERT_EQ(p.code, 0) << p.err;
+    std::istringstream lines(p.out);
+    std::string line;
+    int rows = 0;
+    while (std::getline(lines, line)) {
+        if (line.empty() || line[0] == '#' || line.rfind("mu_s", 0) == 0)
+            continue;
+        const auto v = tab_fields(line);
+        ASSERT_GE(v.size(), 23u) << line;
+        const double mu_c = v[0] == "1" ? 0.36 : 0.13;
+        EXPECT_NEAR(std::stod(v[2]), mu_c, 1e-6 * mu_c) << line;
+        EXPECT_NEAR(std::stod(v[4]), 1.0, 1e-5) << line;
+        EXPECT_EQ(v[6], v[0] == "1" ? "300" : "100") << line; // t0 as held
+        EXPECT_EQ(v[7], "NA") << line;                          // no error of a held value
+        EXPECT_EQ(v[15], "ok") << line;
+        ++rows;
+    }
+    EXPECT_EQ(rows, 2) << p.out;
+    const CommandResult missing = run("powerlaw --unweighted --fix-t0 1=300 " + in.string());
+    EXPECT_EQ(missing.code, 2);
+    EXPECT_NE(missing.err.find("--fix-t0 gives no value for mu_s = 0.001"), std::string::npos)
+        << missing.err;
+    const CommandResult absent = run("powerlaw --unweighted --fix-t0 0.001=1,1=3,0.5=2 " + in.string());
+    EXPECT_EQ(absent.code, 2);
+    EXPECT_NE(absent.err.find("--fix-t0 names mu_s = 0.5"), std::string::npos) << absent.err;
+    const CommandResult one = run("powerlaw --unweighted --fix-t0 50 " + in.string());
+    EXPECT_EQ(one.code, 0) << one.err; // one value for both groups
+    EXPECT_NE(one.out.find("t0 fixed"), std::string::npos) << one.out;
+}
+
 TEST_F(PostprocessCli, PowerlawHoldsMuCPerGroup) {
     std::ostringstream t;
     t.precision(17);
