@@ -4,7 +4,8 @@
 # log-slope is -2 (to the printed 3 decimals: it is exact on every sample); phi compacts at
 # 0.1 per e-fold of t up to t_k = 10^(60/20) and at 0.005 after it, so the collapse has
 # settled (d phi / d ln t < 0.02) at t_k (times are printed to 6 digits: 1e-5). A second run at another ratio checks the summary's
-# grouping, and a missing series is refused with one line and exit 2 before any output.
+# grouping and collapse_time.sh's medians; a missing series is refused with one line and exit 2
+# before any output.
 # Usage: flow_state_test.sh ROOT BIN
 set -euo pipefail
 root=$1 bin=$2
@@ -40,10 +41,20 @@ out=$(FLOW_SETTLE=0.001 bash "$root/repro/flow_state.sh" "$bin" "$dir/a.tsv")
 summary=$(bash "$root/repro/flow_state.sh" --summary "$bin" "$dir/a.tsv" "$dir/b.tsv")
 [ "$(grep -vc '^mu_s' <<< "$summary")" = 2 ] || fail "the summary has not one row per ratio: $summary"
 grep -q $'\t501.2\t1000$' <<< "$summary" || fail "the summary's t_peak and t_settle medians: $summary"
+# collapse_time.sh: the medians per friction, and the argument of powerlaw --fix-t0.
+bash "$root/repro/flow_state.sh" "$bin" "$dir/a.tsv" "$dir/b.tsv" > "$dir/flow.tsv"
+table=$(bash "$root/repro/collapse_time.sh" "$dir/flow.tsv")
+grep -q $'^1\t2\t501.2\t501.2\t501.2\t2\t1000\t1000\t1000$' <<< "$table" || fail "collapse_time.sh: $table"
+[ "$(bash "$root/repro/collapse_time.sh" --fix-t0 "$dir/flow.tsv")" = "1=1000" ] ||
+    fail "collapse_time.sh --fix-t0: $(bash "$root/repro/collapse_time.sh" --fix-t0 "$dir/flow.tsv")"
+cut -f 1-11 "$dir/flow.tsv" > "$dir/old_flow.tsv" # a flow_state table from before t_peak
+if bash "$root/repro/collapse_time.sh" "$dir/old_flow.tsv" > /dev/null 2>&1; then
+    fail "collapse_time.sh accepted a table without t_peak / t_settle"
+fi
 rm "$dir/b.series.tsv"
 if err=$(bash "$root/repro/flow_state.sh" "$bin" "$dir/a.tsv" "$dir/b.tsv" 2>&1 > "$dir/partial"); then
     fail "a run without its series was accepted"
 fi
 [ ! -s "$dir/partial" ] || fail "a refused input still printed: $(cat "$dir/partial")"
 grep -q 'b.series.tsv' <<< "$err" || fail "the refusal does not name the missing series: $err"
-echo "FlowState: passed (log_slope -2.000, t_peak 501.2, t_settle 1000, summary, refusal)"
+echo "FlowState: passed (log_slope -2.000, t_peak 501.2, t_settle 1000, summary, collapse_time.sh, refusals)"
