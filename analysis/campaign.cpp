@@ -49,6 +49,7 @@ std::vector<std::string> CampaignSettings::validate() const {
           "extend_probability must be in (0, 1]");
     check(t_max > 0 && std::isfinite(t_max), "t_max must be > 0");
     check(max_t_max >= t_max && std::isfinite(max_t_max), "max_t_max must be >= t_max");
+    check(!fixed_t0 || (std::isfinite(*fixed_t0) && *fixed_t0 >= 0), "fixed_t0 must be >= 0");
     return problems;
 }
 
@@ -174,6 +175,10 @@ FitInput fit_input(const std::vector<CampaignPoint>& pts, const CampaignSettings
     }
     in.options.confidence = s.confidence;
     in.options.side_errors = s.side_errors;
+    if (s.fixed_t0) {
+        in.options.fix_t0 = true;
+        in.options.t0_value = *s.fixed_t0;
+    }
     return in;
 }
 DivergenceFit fit_of(const std::vector<CampaignPoint>& pts, const CampaignSettings& s) {

@@ -21,6 +21,7 @@
 #include "analysis/lognormal.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -70,6 +71,10 @@ struct CampaignSettings {
     // The power law's weights: each point's interval side facing the model, or half its
     // length (DivergenceOptions::side_errors; postprocess powerlaw --side-errors).
     bool side_errors = false;
+    // t0 held in the power law (DivergenceOptions::fix_t0): the collapse time measured from
+    // the runs' time series (repro/collapse_time.sh), so that the fit has three parameters;
+    // unset: t0 fitted.
+    std::optional<double> fixed_t0;
     long max_runs = 400;        // budget, in runs started (extensions not counted)
     double extend_factor = 3.0; // a censored run is extended to this multiple of its t_max...
     double extend_probability =

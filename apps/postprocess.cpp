@@ -204,6 +204,13 @@ postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::
     s.max_t_max = vm["max-t-max"].as<double>();
     s.profile_interval = !vm.count("wald-interval");
     s.side_errors = vm.count("side-errors") > 0;
+    if (vm.count("fix-t0")) { // one value: the campaign is one friction
+        const std::string text = vm["fix-t0"].as<std::string>();
+        double t0 = 0;
+        if (!cli::parse_number(text, t0))
+            throw ConfigError("campaign: --fix-t0 takes one number (got '" + text + "')");
+        s.fixed_t0 = t0;
+    }
     const analysis::MeanIntervalOptions mean = mean_interval_options(vm);
     s.mean_interval = mean.method;
     s.mean_min_arrested = mean.min_arrested;
@@ -230,6 +237,8 @@ postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::
     const auto table = postprocess::campaign_command(records, vm["mu-s"].as<double>(), s, log);
     std::fprintf(stderr, "postprocess: campaign: %s\n", log.c_str());
     comment << " mu_s=" << cli::format_number(vm["mu-s"].as<double>());
+    if (s.fixed_t0)
+        comment << " fix_t0=" << cli::format_number(*s.fixed_t0);
     return table;
 }
 

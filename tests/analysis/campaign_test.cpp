@@ -34,7 +34,8 @@ struct SyntheticLaw {
 // FLOWARREST_CAMPAIGN_DESIGN_SEEDS, FLOWARREST_CAMPAIGN_SEEDS_PER_STEP,
 // FLOWARREST_CAMPAIGN_INTERVAL=wald for the z se interval of mu_c instead of the profile, and
 // FLOWARREST_CAMPAIGN_MEAN_INTERVAL=wald|profile for the interval of each ratio's mean, and
-// FLOWARREST_CAMPAIGN_SIDE_ERRORS=1 for the power law weighted by the side facing the model.
+// FLOWARREST_CAMPAIGN_SIDE_ERRORS=1 for the power law weighted by the side facing the model,
+// FLOWARREST_CAMPAIGN_FIX_T0=T for the power law with t0 held at T (the law's t0 is 2000).
 CampaignSettings settings_from_env() {
     CampaignSettings s;
     if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_DESIGN_SEEDS"))
@@ -48,6 +49,8 @@ CampaignSettings settings_from_env() {
     if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_MEAN_INTERVAL"))
         s.mean_interval = std::string(v) == "wald" ? MeanIntervalMethod::wald
                                                    : MeanIntervalMethod::profile;
+    if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_FIX_T0"))
+        s.fixed_t0 = std::atof(v);
     EXPECT_TRUE(s.validate().empty());
     return s;
 }
@@ -127,7 +130,8 @@ TEST(Campaign, InvalidSettingsAreNamed) {
     s.confidence = 1.5;
     s.bisect_width = 0;
     s.first_seed = 0;
-    EXPECT_EQ(s.validate().size(), 4u);
+    s.fixed_t0 = -1.0;
+    EXPECT_EQ(s.validate().size(), 5u);
 }
 
 // Runs at one ratio: `count` seeds from `first`, arrested at t (slightly spread) or censored
