@@ -23,6 +23,17 @@ Points exact_points(const std::vector<double>& mu, double mu_c, double alpha, do
         p.tbar.push_back(divergence_model(m, mu_c, alpha, t0, A));
     return p;
 }
+// Intervals tbar e^(-+z sigma) around each point (95%: z = 1.96).
+void set_intervals(const std::vector<double>& tbar, double sigma, std::vector<double>& lo,
+                   std::vector<double>& hi) {
+    const double z = 1.959963984540054;
+    lo.clear();
+    hi.clear();
+    for (double y : tbar) {
+        lo.push_back(y * std::exp(-z * sigma));
+        hi.push_back(y * std::exp(z * sigma));
+    }
+}
 } // namespace
 
 TEST(DivergenceFit, MatchesScipyLeastSquaresOnTheSameData) {
@@ -140,6 +151,16 @@ TEST(DivergenceFit, NoisyFitsCoverTheTruthWithinTheirStandardErrors) {
 }
 
 namespace {
+// The law mu_c 0.40, alpha 1, t0 2000, A 300 at mu, each mean times e^noise (the caller's
+// distribution, so that its draws continue from set to set), with intervals from the true noise.
+Points noisy_points(const std::vector<double>& mu, std::normal_distribution<double>& noise,
+                    std::mt19937_64& rng, std::vector<double>& lo, std::vector<double>& hi) {
+    auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
+    for (auto& y : p.tbar)
+        y *= std::exp(noise(rng));
+    set_intervals(p.tbar, noise.stddev(), lo, hi);
+    return p;
+}
 struct Coverage {
     int fitted = 0, profile = 0, wald = 0;
 };
@@ -152,13 +173,8 @@ Coverage profile_coverage(const std::vector<double>& mu, double sigma, int sets,
     std::normal_distribution<double> noise(0.0, sigma);
     Coverage c;
     for (int k = 0; k < sets; ++k) {
-        auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
         std::vector<double> lo, hi;
-        for (auto& y : p.tbar) {
-            y *= std::exp(noise(rng));
-            lo.push_back(y * std::exp(-z * sigma));
-            hi.push_back(y * std::exp(z * sigma));
-        }
+        const auto p = noisy_points(mu, noise, rng, lo, hi);
         const auto fit = fit_divergence(p.mu, p.tbar, lo, hi);
         if (!fit.ok() || !fit.std_errors_defined)
             continue;
@@ -199,10 +215,7 @@ TEST(DivergenceFit, ProfileIntervalIsTheLinearisedOneWhenChi2IsQuadratic) {
     const std::vector<double> mu{0.10, 0.15, 0.20, 0.25, 0.28, 0.30, 0.32, 0.34};
     auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
     std::vector<double> lo, hi;
-    for (double y : p.tbar) {
-        lo.push_back(y * std::exp(-z * sigma));
-        hi.push_back(y * std::exp(z * sigma));
-    }
+    set_intervals(p.tbar, sigma, lo, hi);
     const auto fit = fit_divergence(p.mu, p.tbar, lo, hi);
     ASSERT_TRUE(fit.ok()) << fit.message;
     const auto profile = profile_mu_c(p.mu, p.tbar, lo, hi, fit, z * z);
@@ -285,10 +298,7 @@ TEST(DivergenceFit, AlphaProfileIsTheLinearisedOneWhenChi2IsQuadratic) {
     const std::vector<double> mu{0.10, 0.15, 0.20, 0.25, 0.28, 0.30, 0.32, 0.34};
     auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
     std::vector<double> lo, hi;
-    for (double y : p.tbar) {
-        lo.push_back(y * std::exp(-z * sigma));
-        hi.push_back(y * std::exp(z * sigma));
-    }
+    set_intervals(p.tbar, sigma, lo, hi);
     const auto fit = fit_divergence(p.mu, p.tbar, lo, hi);
     ASSERT_TRUE(fit.ok()) << fit.message;
     const auto profile = profile_alpha(p.mu, p.tbar, lo, hi, fit, z * z);
@@ -307,13 +317,8 @@ TEST(DivergenceFit, AlphaProfileKeepsItsLevelNearTheDivergence) {
     std::normal_distribution<double> noise(0.0, sigma);
     int fitted = 0, profile_covers = 0, wald_covers = 0, open = 0;
     for (int k = 0; k < 200; ++k) {
-        auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
         std::vector<double> lo, hi;
-        for (auto& y : p.tbar) {
-            y *= std::exp(noise(rng));
-            lo.push_back(y * std::exp(-z * sigma));
-            hi.push_back(y * std::exp(z * sigma));
-        }
+        const auto p = noisy_points(mu, noise, rng, lo, hi);
         const auto fit = fit_divergence(p.mu, p.tbar, lo, hi);
         if (!fit.ok() || !fit.std_errors_defined)
             continue;
@@ -366,10 +371,7 @@ TEST(DivergenceFit, AlphaProfileSaysWhenAlphaHasNoUpperLimit) {
     const std::vector<double> mu{0.10, 0.15, 0.20, 0.25, 0.28};
     const auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
     std::vector<double> lo, hi;
-    for (double y : p.tbar) {
-        lo.push_back(y * std::exp(-z * sigma));
-        hi.push_back(y * std::exp(z * sigma));
-    }
+    set_intervals(p.tbar, sigma, lo, hi);
     const auto fit = fit_divergence(p.mu, p.tbar, lo, hi);
     ASSERT_TRUE(fit.ok()) << fit.message;
     const auto profile = profile_alpha(p.mu, p.tbar, lo, hi, fit, z * z);
@@ -379,12 +381,7 @@ TEST(DivergenceFit, AlphaProfileSaysWhenAlphaHasNoUpperLimit) {
     DivergenceOptions options;
     options.fix_mu_c = true;
     options.mu_c_value = 0.40;
-    lo.clear();
-    hi.clear();
-    for (double y : p.tbar) {
-        lo.push_back(y * std::exp(-z * 0.05));
-        hi.push_back(y * std::exp(z * 0.05));
-    }
+    set_intervals(p.tbar, 0.05, lo, hi);
     const auto held = fit_divergence(p.mu, p.tbar, lo, hi, options);
     ASSERT_TRUE(held.ok()) << held.message;
     const auto bounded = profile_alpha(p.mu, p.tbar, lo, hi, held, z * z, options);
