@@ -234,11 +234,9 @@ struct Candidate {
     }
 };
 
-// Start: scan mu_c (log-spaced gaps) and alpha; for each pair the model is linear in
-// (t0, A): solve that weighted least-squares problem (weights 1/tbar^2 approximate the
-// relative residuals, 1/sigma^2 are exact for linear ones) and keep the best chi^2.
-// One (gap mu_c - max(mu), alpha) with (t0, A) solved by weighted linear least squares,
-// offered to `best`.
+// One (gap mu_c - max(mu), alpha) of the start's scan: the model is linear in (t0, A), so
+// solve that weighted least-squares problem (weights 1/tbar^2 approximate the relative
+// residuals, 1/sigma^2 are exact for linear ones) and offer the point to `best`.
 void scan_point(const FitSetup& setup, const DivergenceOptions& options, double gap, double alpha,
                 Candidate& best) {
     const Problem& problem = setup.problem;
@@ -291,6 +289,7 @@ double scan_gap(const Problem& problem, int g) {
     return span * std::pow(10.0, -6.0 + 8.0 * g / 39.0);
 }
 
+// Start: scan mu_c (log-spaced gaps) and alpha, keep the best chi^2.
 Candidate scan_start(const FitSetup& setup, const DivergenceOptions& options) {
     Candidate best;
     for (int g = 0; g < 40; ++g)
@@ -299,7 +298,8 @@ Candidate scan_start(const FitSetup& setup, const DivergenceOptions& options) {
 }
 
 // chi^2 minimised over the internal coordinates not in `held` (those keep start's values) by
-// BOBYQA from start (Nelder-Mead when one coordinate is free: BOBYQA needs two).
+// BOBYQA from start. Every caller leaves at least two coordinates free (BOBYQA needs two):
+// profile_alpha refuses mu_c and t0 both held.
 struct ProfilePoint {
     std::vector<double> x;
     double chi2 = std::numeric_limits<double>::max();
@@ -335,10 +335,7 @@ ProfilePoint minimise_held(const FitSetup& setup, const Candidate& start,
         step.push_back(k == 0 ? 0.5 : k == 1 ? 0.25 * std::max(start.x[1], 0.1) : k == 2 ? 0.5 : 0.1);
     }
     ProfilePoint out{start.x, start.chi2};
-    if (held.free.empty())
-        return out;
-    const auto n_free = static_cast<unsigned>(held.free.size());
-    nlopt::opt opt(n_free >= 2 ? nlopt::LN_BOBYQA : nlopt::LN_NELDERMEAD, n_free);
+    nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(held.free.size()));
     opt.set_lower_bounds(lower);
     opt.set_upper_bounds(upper);
     opt.set_min_objective(held_objective, &held);

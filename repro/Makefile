@@ -115,7 +115,7 @@ $(OUT)/table.md: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
 FLOW_SLOPE ?= -1
 .PHONY: boundary
 boundary: $(OUT)/boundary_flow.tsv $(OUT)/boundary_arrest.tsv
-$(OUT)/flow_state.tsv: $(RUNS) $(OUT)/run_list $(ROOT)/repro/flow_state.sh
+$(OUT)/flow_state.tsv: $(RUNS) $(OUT)/run_list $(ROOT)/repro/flow_state.sh $(ROOT)/repro/median.awk
 	bash $(ROOT)/repro/flow_state.sh $(BIN) $(RUNS) > $@.tmp
 	mv $@.tmp $@
 $(OUT)/boundary_flow.tsv: $(OUT)/flow_state.tsv
@@ -129,7 +129,7 @@ $(OUT)/boundary_arrest.tsv: $(OUT)/runs.tsv
 # record stays table.tsv's free fit.
 .PHONY: collapse
 collapse: $(OUT)/collapse_time.tsv $(OUT)/table_t0.tsv
-$(OUT)/collapse_time.tsv: $(OUT)/flow_state.tsv $(ROOT)/repro/collapse_time.sh
+$(OUT)/collapse_time.tsv: $(OUT)/flow_state.tsv $(ROOT)/repro/collapse_time.sh $(ROOT)/repro/median.awk
 	bash $(ROOT)/repro/collapse_time.sh $< > $@.tmp
 	mv $@.tmp $@
 $(OUT)/powerlaw_t0.tsv: $(OUT)/ensemble.tsv $(OUT)/flow_state.tsv $(ROOT)/repro/collapse_time.sh

@@ -11,11 +11,8 @@ set -euo pipefail
 mode=table
 if [ "${1:-}" = --fix-t0 ]; then mode=argument; shift; fi
 [ $# -eq 1 ] && [ -r "$1" ] || { echo "usage: collapse_time.sh [--fix-t0] FLOW_STATE.tsv (readable)" >&2; exit 2; }
-awk -F'\t' -v mode="$mode" -v file="$1" '
-    function sort(a, n,    i, j, v) {
-        for (i = 2; i <= n; i++) { v = a[i]; for (j = i - 1; j >= 1 && a[j] > v; j--) a[j + 1] = a[j]; a[j + 1] = v }
-    }
-    function median(a, n) { sort(a, n); return (n % 2) ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2 }
+stats=$(cat "$(dirname "${BASH_SOURCE[0]}")/median.awk")
+awk -F'\t' -v mode="$mode" -v file="$1" "$stats"'
     /^#/ { next }
     !have { for (i = 1; i <= NF; i++) c[$i] = i; have = 1
             if (!("t_peak" in c) || !("t_settle" in c)) { print "collapse_time.sh: " file ": no t_peak / t_settle columns (an older flow_state.sh?)" > "/dev/stderr"; bad = 1; exit 2 }

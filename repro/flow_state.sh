@@ -27,14 +27,8 @@ for run in "$@"; do # every input checked before the first line is printed
         { echo "flow_state.sh: cannot read ${run%.tsv}.series.tsv (the run's time series)" >&2; exit 2; }
 done
 columns=$("$bin/simulate" --record-columns)
-# The awk functions both passes use: an insertion sort (a window holds a few dozen samples, a
-# group a few runs) and the median of a[1..n].
-stats='
-    function sort(a, n,    i, j, v) {
-        for (i = 2; i <= n; i++) { v = a[i]; for (j = i - 1; j >= 1 && a[j] > v; j--) a[j + 1] = a[j]; a[j + 1] = v }
-    }
-    function median(a, n) { sort(a, n); return (n % 2) ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2 }
-'
+# The awk functions both passes use (and collapse_time.sh): an insertion sort and a median.
+stats=$(cat "$(dirname "${BASH_SOURCE[0]}")/median.awk")
 per_run() {
 printf 'mu_s\tratio\tN\tseed\tarrested\tt_end\twindow_samples\tlog_slope\tgamma_dot_median\tphi_median\tphi_log_slope\tt_peak\tt_settle\n'
 for run in "$@"; do
