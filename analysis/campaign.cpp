@@ -50,6 +50,10 @@ std::vector<std::string> CampaignSettings::validate() const {
     check(t_max > 0 && std::isfinite(t_max), "t_max must be > 0");
     check(max_t_max >= t_max && std::isfinite(max_t_max), "max_t_max must be >= t_max");
     check(!fixed_t0 || (std::isfinite(*fixed_t0) && *fixed_t0 >= 0), "fixed_t0 must be >= 0");
+    check(std::isfinite(t0_min) && t0_min >= 0 && t0_max > t0_min,
+          "t0's range needs 0 <= t0_min < t0_max");
+    check(!fixed_t0 || (t0_min == 0 && t0_max == std::numeric_limits<double>::infinity()),
+          "t0 is either held (fixed_t0) or fitted in a range (t0_min, t0_max), not both");
     return problems;
 }
 
@@ -179,6 +183,8 @@ FitInput fit_input(const std::vector<CampaignPoint>& pts, const CampaignSettings
         in.options.fix_t0 = true;
         in.options.t0_value = *s.fixed_t0;
     }
+    in.options.t0_min = s.t0_min;
+    in.options.t0_max = s.t0_max;
     return in;
 }
 DivergenceFit fit_of(const std::vector<CampaignPoint>& pts, const CampaignSettings& s) {

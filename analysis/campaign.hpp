@@ -21,6 +21,7 @@
 #include "analysis/lognormal.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -75,6 +76,10 @@ struct CampaignSettings {
     // the runs' time series (repro/collapse_time.sh), so that the fit has three parameters;
     // unset: t0 fitted.
     std::optional<double> fixed_t0;
+    // Or t0 fitted within [t0_min, t0_max] (DivergenceOptions::t0_min, t0_max): the measured
+    // collapse's bracket, from its strain rate's peak to the end of its compaction.
+    double t0_min = 0.0;
+    double t0_max = std::numeric_limits<double>::infinity();
     long max_runs = 400;        // budget, in runs started (extensions not counted)
     double extend_factor = 3.0; // a censored run is extended to this multiple of its t_max...
     double extend_probability =

@@ -146,6 +146,20 @@ FitSetup set_up_problem(std::span<const double> mu, std::span<const double> tbar
         setup.error = "fixed t0 must be finite and >= 0";
         return setup;
     }
+    const bool t0_ranged = options.t0_min != 0.0 || options.t0_max != std::numeric_limits<double>::infinity();
+    if (t0_ranged) {
+        std::ostringstream os;
+        os.precision(17);
+        if (options.fix_t0)
+            os << "t0 is either held or fitted in a range, not both";
+        else if (!(std::isfinite(options.t0_min) && options.t0_min >= 0.0 &&
+                   options.t0_max > options.t0_min))
+            os << "t0's range [" << options.t0_min << ", " << options.t0_max
+               << "] must have 0 <= t0_min < t0_max";
+        setup.error = os.str();
+        if (!setup.error.empty())
+            return setup;
+    }
     Problem& problem = setup.problem;
     problem.residuals = options.residuals;
     problem.fit_t0 = !options.fix_t0;
@@ -199,6 +213,14 @@ FitSetup set_up_problem(std::span<const double> mu, std::span<const double> tbar
         setup.error = "fixed t0 must be below every tbar";
         return setup;
     }
+    if (!options.fix_t0 && options.t0_min >= y_min) {
+        std::ostringstream os;
+        os.precision(17);
+        os << "t0's range starts at " << options.t0_min << ", not below every tbar (smallest "
+           << y_min << ")";
+        setup.error = os.str();
+        return setup;
+    }
     if (options.fix_mu_c && !(std::isfinite(options.mu_c_value) && options.mu_c_value > mu_max)) {
         std::ostringstream os;
         os.precision(17);
@@ -211,15 +233,21 @@ FitSetup set_up_problem(std::span<const double> mu, std::span<const double> tbar
     problem.y_min = y_min;
 
     // Bounds: mu_c - max(mu) in [1e-12 max(1, |max mu|), 100 span], alpha in (0, alpha_max],
-    // 0 <= t0 <= min(tbar).
+    // max(0, t0_min) <= t0 <= min(min(tbar), t0_max).
     const double gap_min = 1e-12 * std::max(1.0, std::abs(mu_max));
     setup.lower = {std::log(gap_min), 1e-8, -700.0};
     setup.upper = {std::log(100.0 * span), options.alpha_max, 700.0};
     if (problem.fit_t0) {
-        setup.lower.push_back(0.0);
-        setup.upper.push_back(1.0);
+        setup.lower.push_back(options.t0_min / y_min);
+        setup.upper.push_back(std::min(1.0, options.t0_max / y_min));
     }
     return setup;
+}
+
+// The first step of t0 / min(tbar) for BOBYQA: 0.1, or a quarter of its range when that is
+// narrower (BOBYQA needs twice its step between the bounds).
+double t0_step(const FitSetup& setup) {
+    return std::min(0.1, 0.25 * (setup.upper[3] - setup.lower[3]));
 }
 
 // A point in internal coordinates and its chi^2 (max(): none found).
@@ -262,7 +290,9 @@ void scan_point(const FitSetup& setup, const DivergenceOptions& options, double 
         const double det = s_w * s_uu - s_u * s_u;
         if (!(std::abs(det) > 0.0))
             return;
-        t0 = std::clamp((s_uu * s_y - s_u * s_uy) / det, 0.0, 0.999 * problem.y_min);
+        const double t0_low = setup.lower[3] * problem.y_min;
+        const double t0_high = std::min(0.999, setup.upper[3]) * problem.y_min;
+        t0 = std::clamp((s_uu * s_y - s_u * s_uy) / det, t0_low, std::max(t0_low, t0_high));
     }
     const double A = (s_uy - t0 * s_u) / s_uu;
     if (!(A > 0.0) || !std::isfinite(A))
@@ -332,7 +362,10 @@ ProfilePoint minimise_held(const FitSetup& setup, const Candidate& start,
         v.push_back(std::clamp(start.x[k], setup.lower[k], setup.upper[k]));
         // The trust region's own first steps (as in trust_region): NLopt's default scales
         // them to the bounds, which for ln A (+-700) is a useless first step.
-        step.push_back(k == 0 ? 0.5 : k == 1 ? 0.25 * std::max(start.x[1], 0.1) : k == 2 ? 0.5 : 0.1);
+        step.push_back(k == 0   ? 0.5
+                       : k == 1 ? 0.25 * std::max(start.x[1], 0.1)
+                       : k == 2 ? 0.5
+                                : t0_step(setup));
     }
     ProfilePoint out{start.x, start.chi2};
     nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(held.free.size()));
@@ -410,7 +443,7 @@ Candidate trust_region(const FitSetup& setup, const Candidate& start, int& evalu
     opt.set_maxeval(20000);
     std::vector<double> step{0.5, 0.25 * std::max(start.x[1], 0.1), 0.5};
     if (setup.problem.fit_t0)
-        step.push_back(0.1);
+        step.push_back(t0_step(setup));
     opt.set_initial_step(step);
     Candidate result = start;
     try {
@@ -531,7 +564,10 @@ void set_verdict(const FitSetup& setup, const std::vector<double>& xf,
     std::ostringstream os;
     os << to_string(options.residuals) << " residuals, "
        << (fit.weighted ? "weights from the intervals" : "unweighted")
-       << (options.fix_t0 ? ", t0 fixed" : "") << (options.fix_mu_c ? ", mu_c fixed" : "")
+       << (options.fix_t0 ? ", t0 fixed" : "") << (options.fix_mu_c ? ", mu_c fixed" : "");
+    if (!options.fix_t0 && (options.t0_min != 0.0 || options.t0_max != std::numeric_limits<double>::infinity()))
+        os << ", t0 in [" << options.t0_min << ", " << options.t0_max << "]";
+    os
        << polish_note;
     if (!fit.std_errors_defined)
         os << "; standard errors undefined (" << fit.dof << " degrees of freedom)";
@@ -612,7 +648,7 @@ DivergenceFit fit_with_mu_c_held(const FitSetup& setup, const DivergenceOptions&
     const double log_gap = std::log(options.mu_c_value - problem.mu_max);
     std::vector<double> warm{log_gap, 1.0, std::log(problem.y_min)};
     if (problem.fit_t0)
-        warm.push_back(0.5);
+        warm.push_back(std::clamp(0.5, setup.lower[3], setup.upper[3]));
     const ProfilePoint held = profile_at(setup, options, log_gap, warm);
     if (!(held.chi2 < std::numeric_limits<double>::max())) {
         fit.status = FitStatus::degenerate;

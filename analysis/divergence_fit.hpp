@@ -5,6 +5,7 @@
 #include "analysis/fit_status.hpp"
 
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -21,6 +22,13 @@ struct DivergenceOptions {
     DivergenceResiduals residuals = DivergenceResiduals::relative;
     bool fix_t0 = false; // hold t_0 at t0_value instead of fitting it
     double t0_value = 0.0;
+    // When t0 is fitted: the range it is fitted in, [t0_min, t0_max] (t0 <= min tbar always).
+    // A measured bracket of t0 (the collapse from the dilute start lies between its strain
+    // rate's peak and the end of its compaction, repro/collapse_time.sh) is a constraint, and
+    // the profiles of mu_c and alpha minimise over t0 within it: between holding t0 at one
+    // value and leaving it free.
+    double t0_min = 0.0;
+    double t0_max = std::numeric_limits<double>::infinity();
     // Hold mu_c at mu_c_value (above every mu) and fit alpha, t0 and A only: the exponent
     // given a critical point measured another way (the steady-flow mu_1 of the critical
     // state, say), when the points do not reach close enough to mu_c to place it themselves.

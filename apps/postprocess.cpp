@@ -116,6 +116,10 @@ void add_options(PostprocessOptions& o) {
         "fix-t0", po::value<std::string>(),
         "hold t0 and fit mu_c, alpha, A: one value for every group, or GROUP=VALUE,... per "
         "group (e.g. 1=794,0.065=1190: the collapse times of flow_state.sh)")(
+        "t0-range", po::value<std::string>(),
+        "fit t0 within [LO, HI] (the collapse's bracket [t_peak, t_settle] of "
+        "collapse_time.sh): LO:HI for every group, or GROUP=LO:HI,... per group; the profiles "
+        "of mu_c and alpha minimise over t0 in it (campaign: one LO:HI)")(
         "side-errors", "weigh each residual by its interval's side facing the model (for "
                        "asymmetric intervals) instead of half the interval's length")(
         "fix-mu-c", po::value<std::string>(),
@@ -183,6 +187,66 @@ analysis::MeanIntervalOptions mean_interval_options(const po::variables_map& vm)
     return o;
 }
 
+double parse_held_number(const std::string& option, const std::string& text,
+                         const std::string& whole) {
+    double v = 0;
+    if (!cli::parse_number(text, v) || !std::isfinite(v))
+        throw ConfigError(option + ": '" + text + "' is not a number (in '" + whole +
+                          "'; expected VALUE or GROUP=VALUE,...)");
+    return v;
+}
+void parse_held(const std::string& option, const std::string& text,
+                postprocess::HeldPerGroup& held) {
+    if (text.find('=') == std::string::npos) {
+        held.all = parse_held_number(option, text, text);
+        return;
+    }
+    std::stringstream items(text);
+    std::string item;
+    while (std::getline(items, item, ',')) {
+        const auto eq = item.find('=');
+        if (eq == std::string::npos)
+            throw ConfigError(option + ": '" + item + "' is not GROUP=VALUE (in '" + text + "')");
+        const double group = parse_held_number(option, item.substr(0, eq), text);
+        const double value = parse_held_number(option, item.substr(eq + 1), text);
+        if (!held.per_group.emplace(group, value).second)
+            throw ConfigError(option + ": group " + item.substr(0, eq) + " is given twice");
+    }
+}
+
+// --t0-range LO:HI or GROUP=LO:HI,...: both ends into two maps with the same keys.
+void parse_range(const std::string& option, const std::string& text,
+                 postprocess::HeldPerGroup& low, postprocess::HeldPerGroup& high) {
+    auto split = [&](const std::string& item, double& lo, double& hi) {
+        const auto colon = item.find(':');
+        if (colon == std::string::npos)
+            throw ConfigError(option + ": '" + item + "' is not LO:HI (in '" + text + "')");
+        lo = parse_held_number(option, item.substr(0, colon), text);
+        hi = parse_held_number(option, item.substr(colon + 1), text);
+        if (!(lo >= 0 && hi > lo))
+            throw ConfigError(option + ": '" + item + "' needs 0 <= LO < HI (in '" + text + "')");
+    };
+    double lo = 0, hi = 0;
+    if (text.find('=') == std::string::npos) {
+        split(text, lo, hi);
+        low.all = lo;
+        high.all = hi;
+        return;
+    }
+    std::stringstream items(text);
+    std::string item;
+    while (std::getline(items, item, ',')) {
+        const auto eq = item.find('=');
+        if (eq == std::string::npos)
+            throw ConfigError(option + ": '" + item + "' is not GROUP=LO:HI (in '" + text + "')");
+        const double group = parse_held_number(option, item.substr(0, eq), text);
+        split(item.substr(eq + 1), lo, hi);
+        if (!low.per_group.emplace(group, lo).second)
+            throw ConfigError(option + ": group " + item.substr(0, eq) + " is given twice");
+        high.per_group.emplace(group, hi);
+    }
+}
+
 // campaign: the next round of the adaptive campaign (a records file may have no rows yet).
 postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::string& file,
                                         double confidence, std::ostringstream& comment) {
@@ -210,6 +274,14 @@ postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::
         if (!cli::parse_number(text, t0))
             throw ConfigError("campaign: --fix-t0 takes one number (got '" + text + "')");
         s.fixed_t0 = t0;
+    }
+    if (vm.count("t0-range")) {
+        postprocess::HeldPerGroup low, high;
+        parse_range("--t0-range", vm["t0-range"].as<std::string>(), low, high);
+        if (!low.all)
+            throw ConfigError("campaign: --t0-range takes one LO:HI (the campaign is one friction)");
+        s.t0_min = *low.all;
+        s.t0_max = *high.all;
     }
     const analysis::MeanIntervalOptions mean = mean_interval_options(vm);
     s.mean_interval = mean.method;
@@ -239,6 +311,9 @@ postprocess::OutputTable campaign_table(const po::variables_map& vm, const std::
     comment << " mu_s=" << cli::format_number(vm["mu-s"].as<double>());
     if (s.fixed_t0)
         comment << " fix_t0=" << cli::format_number(*s.fixed_t0);
+    if (vm.count("t0-range"))
+        comment << " t0_range=" << cli::format_number(s.t0_min) << ":"
+                << cli::format_number(s.t0_max);
     return table;
 }
 
@@ -277,33 +352,6 @@ postprocess::OutputTable boundary_table(const po::variables_map& vm,
 }
 
 // --fix-mu-c and --fix-t0: VALUE (every group) or GROUP=VALUE,GROUP=VALUE (per group).
-double parse_held_number(const std::string& option, const std::string& text,
-                         const std::string& whole) {
-    double v = 0;
-    if (!cli::parse_number(text, v) || !std::isfinite(v))
-        throw ConfigError(option + ": '" + text + "' is not a number (in '" + whole +
-                          "'; expected VALUE or GROUP=VALUE,...)");
-    return v;
-}
-void parse_held(const std::string& option, const std::string& text,
-                postprocess::HeldPerGroup& held) {
-    if (text.find('=') == std::string::npos) {
-        held.all = parse_held_number(option, text, text);
-        return;
-    }
-    std::stringstream items(text);
-    std::string item;
-    while (std::getline(items, item, ',')) {
-        const auto eq = item.find('=');
-        if (eq == std::string::npos)
-            throw ConfigError(option + ": '" + item + "' is not GROUP=VALUE (in '" + text + "')");
-        const double group = parse_held_number(option, item.substr(0, eq), text);
-        const double value = parse_held_number(option, item.substr(eq + 1), text);
-        if (!held.per_group.emplace(group, value).second)
-            throw ConfigError(option + ": group " + item.substr(0, eq) + " is given twice");
-    }
-}
-
 postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::string& file,
                                         std::ostringstream& comment) {
     postprocess::PowerlawColumns columns;
@@ -330,6 +378,8 @@ postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::
         parse_held("--fix-mu-c", vm["fix-mu-c"].as<std::string>(), screen.fixed_mu_c);
     if (vm.count("fix-t0"))
         parse_held("--fix-t0", vm["fix-t0"].as<std::string>(), screen.fixed_t0);
+    if (vm.count("t0-range"))
+        parse_range("--t0-range", vm["t0-range"].as<std::string>(), screen.t0_min, screen.t0_max);
     screen.options.min_arrested_fraction = vm["min-arrested-fraction"].as<double>();
     if (!(screen.options.min_arrested_fraction >= 0.0 &&
           screen.options.min_arrested_fraction <= 1.0))

@@ -366,11 +366,15 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
           "fit_ok", "mu_c_lo", "mu_c_hi", "alpha_lo", "alpha_hi"})
         out.columns.push_back(c);
     const bool counts = table.find(columns.runs) >= 0 && table.find(columns.arrested) >= 0;
-    for (const auto* held : {&screen.fixed_mu_c, &screen.fixed_t0})
+    if (screen.fixed_t0.any() && screen.t0_min.any())
+        throw ConfigError("--fix-t0 and --t0-range: t0 is either held or fitted in a range");
+    for (const auto* held : {&screen.fixed_mu_c, &screen.fixed_t0, &screen.t0_min})
         for (const auto& [key, value] : held->per_group)
             if (!groups.count(key))
                 throw InputError(table.source + ": " +
-                                 (held == &screen.fixed_mu_c ? "--fix-mu-c" : "--fix-t0") +
+                                 (held == &screen.fixed_mu_c ? "--fix-mu-c"
+                                  : held == &screen.fixed_t0 ? "--fix-t0"
+                                                             : "--t0-range") +
                                  " names " + columns.group + " = " + cli::format_number(key) +
                                  ", which is not in the table");
     // The held value of this group, or why there is none.
@@ -392,6 +396,10 @@ OutputTable powerlaw_command(const cli::Table& table, const PowerlawColumns& col
         if (screen.fixed_t0.any()) {
             group_options.fix_t0 = true;
             group_options.t0_value = held_value(screen.fixed_t0, "--fix-t0", key);
+        }
+        if (screen.t0_min.any()) {
+            group_options.t0_min = held_value(screen.t0_min, "--t0-range", key);
+            group_options.t0_max = held_value(screen.t0_max, "--t0-range", key);
         }
         auto leave_out = [&](double m_out, const std::string& reason) {
             std::fprintf(stderr,

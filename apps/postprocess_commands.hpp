@@ -76,6 +76,9 @@ struct PowerlawScreen {
     HeldPerGroup fixed_mu_c;
     // --fix-t0: t0 held (the end of the collapse measured from the time series, say).
     HeldPerGroup fixed_t0;
+    // --t0-range: t0 fitted within [t0_min, t0_max] (the measured collapse's bracket, say);
+    // both maps have the same keys.
+    HeldPerGroup t0_min, t0_max;
     // --pdg-scale: with weights, the profile thresholds times max(1, chi^2/dof) and the
     // standard errors times its root (the PDG scale factor; the campaign's intervals).
     bool pdg_scale = false;

@@ -124,9 +124,10 @@ $(OUT)/boundary_arrest.tsv: $(OUT)/runs.tsv
 	$(BIN)/postprocess boundary --by-time $(T_MAX) --out $@ $<
 
 # t0 measured (session 20): the collapse from the dilute start per friction (flow_state.tsv's
-# t_peak and t_settle), and the censored log-normal fit with t0 held at each friction's median
-# t_settle, so that alpha is not traded against a free t0 (docs/statistics.md); the table of
-# record stays table.tsv's free fit.
+# t_peak and t_settle), and the censored log-normal fit with t0 fitted within each friction's
+# bracket [median t_peak, median t_settle] (session 21; session 20 held it at t_settle), so
+# that alpha is not traded against a free t0 (docs/statistics.md); the table of record stays
+# table.tsv's free fit.
 .PHONY: collapse
 collapse: $(OUT)/collapse_time.tsv $(OUT)/table_t0.tsv
 $(OUT)/collapse_time.tsv: $(OUT)/flow_state.tsv $(ROOT)/repro/collapse_time.sh $(ROOT)/repro/median.awk
@@ -135,7 +136,7 @@ $(OUT)/collapse_time.tsv: $(OUT)/flow_state.tsv $(ROOT)/repro/collapse_time.sh $
 $(OUT)/powerlaw_t0.tsv: $(OUT)/ensemble.tsv $(OUT)/flow_state.tsv $(ROOT)/repro/collapse_time.sh
 	$(BIN)/postprocess powerlaw --tbar-column ln_mean --lo-column ln_mean_lo \
 	    --hi-column ln_mean_hi --min-arrested-fraction 0 \
-	    --fix-t0 "$$(bash $(ROOT)/repro/collapse_time.sh --fix-t0 $(OUT)/flow_state.tsv)" --out $@ $<
+	    --t0-range "$$(bash $(ROOT)/repro/collapse_time.sh --t0-range $(OUT)/flow_state.tsv)" --out $@ $<
 $(OUT)/table_t0.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_t0.tsv
 	$(BIN)/tabulate --out $@ $^
 

@@ -5,12 +5,15 @@
 # t0 is "the early-time transient ... during which the density also evolves to its
 # close-packed steady value as a consequence of starting from a dilute state": t_settle is
 # that time measured, and t_peak a lower bracket of it. With --fix-t0 it prints instead the
-# argument of postprocess powerlaw --fix-t0 (MU_S=T_SETTLE,...), for the fit with t0 held.
-# Usage: bash repro/collapse_time.sh [--fix-t0] FLOW_STATE.tsv
+# argument of postprocess powerlaw --fix-t0 (MU_S=T_SETTLE,...), for the fit with t0 held;
+# with --t0-range that of powerlaw --t0-range (MU_S=T_PEAK:T_SETTLE,...), for the fit with t0
+# within the collapse's bracket.
+# Usage: bash repro/collapse_time.sh [--fix-t0 | --t0-range] FLOW_STATE.tsv
 set -euo pipefail
 mode=table
 if [ "${1:-}" = --fix-t0 ]; then mode=argument; shift; fi
-[ $# -eq 1 ] && [ -r "$1" ] || { echo "usage: collapse_time.sh [--fix-t0] FLOW_STATE.tsv (readable)" >&2; exit 2; }
+if [ "${1:-}" = --t0-range ]; then mode=range; shift; fi
+[ $# -eq 1 ] && [ -r "$1" ] || { echo "usage: collapse_time.sh [--fix-t0 | --t0-range] FLOW_STATE.tsv (readable)" >&2; exit 2; }
 stats=$(cat "$(dirname "${BASH_SOURCE[0]}")/median.awk")
 awk -F'\t' -v mode="$mode" -v file="$1" "$stats"'
     /^#/ { next }
@@ -33,7 +36,11 @@ awk -F'\t' -v mode="$mode" -v file="$1" "$stats"'
             if (mode == "table")
                 printf "%s\t%d\t%.4g\t%.4g\t%.4g\t%d\t%s\t%s\t%s\n", m, n, p, plo, phi, k,
                        k ? sprintf("%.4g", s) : "NA", k ? sprintf("%.4g", slo) : "NA", k ? sprintf("%.4g", shi) : "NA"
-            else if (k) { printf "%s%s=%.4g", sep, m, s; sep = "," }
+            else if (k && mode == "argument") { printf "%s%s=%.4g", sep, m, s; sep = "," }
+            else if (k) {
+                if (!(sprintf("%.4g", s) + 0 > sprintf("%.4g", p) + 0)) {
+                    print "collapse_time.sh: " file ": mu_s = " m ": the median t_settle " s " is not after the median t_peak " p ": no range" > "/dev/stderr"; exit 2 }
+                printf "%s%s=%.4g:%.4g", sep, m, p, s; sep = "," }
         }
-        if (mode == "argument") { if (sep == "") { print "collapse_time.sh: " file ": no run settled" > "/dev/stderr"; exit 2 }; printf "\n" }
+        if (mode != "table") { if (sep == "") { print "collapse_time.sh: " file ": no run settled" > "/dev/stderr"; exit 2 }; printf "\n" }
     }' "$1"

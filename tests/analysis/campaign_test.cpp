@@ -35,7 +35,8 @@ struct SyntheticLaw {
 // FLOWARREST_CAMPAIGN_INTERVAL=wald for the z se interval of mu_c instead of the profile, and
 // FLOWARREST_CAMPAIGN_MEAN_INTERVAL=wald|profile for the interval of each ratio's mean, and
 // FLOWARREST_CAMPAIGN_SIDE_ERRORS=1 for the power law weighted by the side facing the model,
-// FLOWARREST_CAMPAIGN_FIX_T0=T for the power law with t0 held at T (the law's t0 is 2000).
+// FLOWARREST_CAMPAIGN_FIX_T0=T for the power law with t0 held at T (the law's t0 is 2000),
+// FLOWARREST_CAMPAIGN_T0_RANGE=LO:HI for t0 fitted within [LO, HI].
 CampaignSettings settings_from_env() {
     CampaignSettings s;
     if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_DESIGN_SEEDS"))
@@ -51,6 +52,11 @@ CampaignSettings settings_from_env() {
                                                    : MeanIntervalMethod::profile;
     if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_FIX_T0"))
         s.fixed_t0 = std::atof(v);
+    if (const char* v = std::getenv("FLOWARREST_CAMPAIGN_T0_RANGE")) {
+        const std::string range(v);
+        s.t0_min = std::atof(range.substr(0, range.find(':')).c_str());
+        s.t0_max = std::atof(range.substr(range.find(':') + 1).c_str());
+    }
     EXPECT_TRUE(s.validate().empty());
     return s;
 }
@@ -132,6 +138,9 @@ TEST(Campaign, InvalidSettingsAreNamed) {
     s.first_seed = 0;
     s.fixed_t0 = -1.0;
     EXPECT_EQ(s.validate().size(), 5u);
+    s.t0_min = 800.0; // a range ending below its start, and a range beside a held t0
+    s.t0_max = 500.0;
+    EXPECT_EQ(s.validate().size(), 7u);
 }
 
 // Runs at one ratio: `count` seeds from `first`, arrested at t (slightly spread) or censored

@@ -363,6 +363,80 @@ TEST(DivergenceFit, AlphaProfileRefusesWhatItCannotProfile) {
     EXPECT_NE(refused.message.find("both held"), std::string::npos);
 }
 
+TEST(DivergenceFit, T0RangeMatchesScipyAndContainsTheFreeFit) {
+    const auto data = read_tsv(data_path("divergence_points.tsv"));
+    const auto& mu = data.column("mu");
+    const auto& tbar = data.column("tbar");
+    const auto& lo = data.column("tbar_lo");
+    const auto& hi = data.column("tbar_hi");
+    // A range that excludes the free optimum (t0 = 502): t0 ends on its bound, and the fit and
+    // both profiles (t0 bounded, the rest free) are scipy's bounded least_squares'.
+    const auto ref = read_tsv(data_path("divergence_t0_range.ref.tsv"));
+    ASSERT_EQ(ref.rows.size(), 1u);
+    const auto& r = ref.rows[0];
+    DivergenceOptions options;
+    options.t0_min = std::stod(r[0]);
+    options.t0_max = std::stod(r[1]);
+    const auto fit = fit_divergence(mu, tbar, lo, hi, options);
+    ASSERT_TRUE(fit.ok()) << fit.message;
+    EXPECT_LT(rel(fit.mu_c, std::stod(r[2])), 1e-6);
+    EXPECT_LT(rel(fit.alpha, std::stod(r[3])), 1e-6);
+    EXPECT_LT(rel(fit.t0, std::stod(r[4])), 1e-9); // on the bound
+    EXPECT_LT(rel(fit.chi2, std::stod(r[6])), 1e-8);
+    EXPECT_NE(fit.message.find("t0 in [520, 560]"), std::string::npos) << fit.message;
+    const double delta = std::stod(r[7]);
+    const auto mu_c = profile_mu_c(mu, tbar, lo, hi, fit, delta, options);
+    const auto alpha = profile_alpha(mu, tbar, lo, hi, fit, delta, options);
+    ASSERT_TRUE(mu_c.ok() && alpha.ok()) << mu_c.message << alpha.message;
+    // Bisection to 1e-5 (mu_c's gap) and 1e-6 (alpha) against brentq: 1e-5 relative.
+    EXPECT_LT(rel(mu_c.low, std::stod(r[8])), 1e-5);
+    EXPECT_LT(rel(mu_c.high, std::stod(r[9])), 1e-5);
+    EXPECT_LT(rel(alpha.low, std::stod(r[10])), 1e-5);
+    EXPECT_LT(rel(alpha.high, std::stod(r[11])), 1e-5);
+    std::printf("t0 in [%g, %g]: mu_c %.6f [%.6f, %.6f], alpha %.5f [%.5f, %.5f]\n",
+                options.t0_min, options.t0_max, fit.mu_c, mu_c.low, mu_c.high, fit.alpha,
+                alpha.low, alpha.high);
+    // A range holding the free optimum is no constraint: the free fit (its reference values).
+    const auto free_ref = read_tsv(data_path("divergence_points.ref.tsv"));
+    DivergenceOptions wide;
+    wide.t0_min = 300.0;
+    wide.t0_max = 580.0;
+    const auto inside = fit_divergence(mu, tbar, lo, hi, wide);
+    ASSERT_TRUE(inside.ok()) << inside.message;
+    EXPECT_LT(rel(inside.mu_c, std::stod(free_ref.rows[0][1])), 1e-6);
+    EXPECT_LT(rel(inside.alpha, std::stod(free_ref.rows[0][2])), 1e-6);
+    EXPECT_LT(rel(inside.t0, std::stod(free_ref.rows[0][3])), 1e-5);
+}
+
+TEST(DivergenceFit, T0RangeRefusesWhatIsNotARange) {
+    const std::vector<double> mu{0.1, 0.2, 0.3, 0.35, 0.38};
+    const auto p = exact_points(mu, 0.40, 1.0, 2000.0, 300.0);
+    auto message_of = [&](double t0_min, double t0_max, bool fix) {
+        DivergenceOptions options;
+        options.t0_min = t0_min;
+        options.t0_max = t0_max;
+        options.fix_t0 = fix;
+        options.t0_value = 1000.0;
+        const auto fit = fit_divergence(p.mu, p.tbar, {}, {}, options);
+        EXPECT_EQ(fit.status, FitStatus::invalid_input) << t0_min << " " << t0_max;
+        return fit.message;
+    };
+    EXPECT_NE(message_of(900, 800, false).find("0 <= t0_min < t0_max"), std::string::npos);
+    EXPECT_NE(message_of(-1, 800, false).find("0 <= t0_min < t0_max"), std::string::npos);
+    EXPECT_NE(message_of(NAN, 800, false).find("0 <= t0_min < t0_max"), std::string::npos);
+    EXPECT_NE(message_of(500, 800, true).find("either held or fitted in a range"),
+              std::string::npos);
+    // The smallest mean is 2000 + 300 / 0.3 = 3000: a range from there leaves no t0.
+    EXPECT_NE(message_of(3000, 4000, false).find("not below every tbar"), std::string::npos);
+    // A range reaching past the smallest mean is cut there, and the law is recovered.
+    DivergenceOptions options;
+    options.t0_min = 1500.0;
+    options.t0_max = 1e9;
+    const auto fit = fit_divergence(p.mu, p.tbar, {}, {}, options);
+    ASSERT_TRUE(fit.ok()) << fit.message;
+    EXPECT_NEAR(fit.t0, 2000.0, 1e-3);
+}
+
 TEST(DivergenceFit, AlphaProfileSaysWhenAlphaHasNoUpperLimit) {
     // Five points far below mu_c with 30% errors: a larger alpha with a larger mu_c and t0
     // fits as well up to alpha_max, so the interval is open above (and z se says nothing of

@@ -47,6 +47,13 @@ table=$(bash "$root/repro/collapse_time.sh" "$dir/flow.tsv")
 grep -q $'^1\t2\t501.2\t501.2\t501.2\t2\t1000\t1000\t1000$' <<< "$table" || fail "collapse_time.sh: $table"
 [ "$(bash "$root/repro/collapse_time.sh" --fix-t0 "$dir/flow.tsv")" = "1=1000" ] ||
     fail "collapse_time.sh --fix-t0: $(bash "$root/repro/collapse_time.sh" --fix-t0 "$dir/flow.tsv")"
+[ "$(bash "$root/repro/collapse_time.sh" --t0-range "$dir/flow.tsv")" = "1=501.2:1000" ] ||
+    fail "collapse_time.sh --t0-range: $(bash "$root/repro/collapse_time.sh" --t0-range "$dir/flow.tsv")"
+# a collapse whose settling is not after its peak has no range: one line, exit 2
+awk -F'\t' -v OFS='\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; print; next }
+    { $c["t_settle"] = $c["t_peak"]; print }' "$dir/flow.tsv" > "$dir/flat_flow.tsv"
+err=$(bash "$root/repro/collapse_time.sh" --t0-range "$dir/flat_flow.tsv" 2>&1 > /dev/null) && fail "collapse_time.sh --t0-range gave a range of one point"
+grep -q "no range" <<< "$err" || fail "collapse_time.sh --t0-range: $err"
 cut -f 1-11 "$dir/flow.tsv" > "$dir/old_flow.tsv" # a flow_state table from before t_peak
 if bash "$root/repro/collapse_time.sh" "$dir/old_flow.tsv" > /dev/null 2>&1; then
     fail "collapse_time.sh accepted a table without t_peak / t_settle"

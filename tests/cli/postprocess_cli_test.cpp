@@ -347,6 +347,53 @@ TEST_F(PostprocessCli, PowerlawHoldsT0PerGroup) {
     EXPECT_NE(one.out.find("t0 fixed"), std::string::npos) << one.out;
 }
 
+TEST_F(PostprocessCli, PowerlawFitsT0WithinARangePerGroup) {
+    // Exact laws with t0 = 100 and 300: a range holding the truth recovers it; a range below
+    // it puts t0 on its upper end (the fit's message says which range); bad ranges refused.
+    std::ostringstream t;
+    t.precision(17);
+    t << "mu_s\tmu\ttbar\n";
+    for (const auto& [mu_s, mu_c, t0] : {std::tuple{0.001, 0.13, 100.0}, std::tuple{1.0, 0.36, 300.0}})
+        for (int k = 0; k < 7; ++k) {
+            const double mu = mu_c * (0.4 + 0.09 * k);
+            t << mu_s << "\t" << mu << "\t" << t0 + 20.0 * std::pow(mu_c - mu, -1.0) << "\n";
+        }
+    const fs::path in = file("range_t0.tsv", t.str());
+    const CommandResult p = run("powerlaw --unweighted --t0-range 0.001=50:150,1=100:200 " + in.string());
+    ASSERT_EQ(p.code, 0) << p.err;
+    std::istringstream lines(p.out);
+    std::string line;
+    int rows = 0;
+    while (std::getline(lines, line)) {
+        if (line.empty() || line[0] == '#' || line.rfind("mu_s", 0) == 0)
+            continue;
+        const auto v = tab_fields(line);
+        ASSERT_GE(v.size(), 23u) << line;
+        if (v[0] == "1") { // the truth 300 lies above the range: t0 at its end, 200
+            EXPECT_NEAR(std::stod(v[6]), 200.0, 1e-6) << line;
+            EXPECT_NE(v[16].find("t0 in [100, 200]"), std::string::npos) << line;
+        } else {
+            EXPECT_NEAR(std::stod(v[6]), 100.0, 1e-3) << line;
+            EXPECT_NEAR(std::stod(v[2]), 0.13, 1e-6) << line;
+        }
+        ++rows;
+    }
+    EXPECT_EQ(rows, 2) << p.out;
+    for (const std::string& bad : {"200:100", "1=50", "x:100", "0.001=1:2,0.001=1:3"}) {
+        const CommandResult r = run("powerlaw --unweighted --t0-range " + bad + " " + in.string());
+        EXPECT_EQ(r.code, 2) << bad;
+        EXPECT_NE(r.err.find("--t0-range"), std::string::npos) << r.err;
+        EXPECT_EQ(r.out, "") << bad;
+    }
+    const CommandResult both = run("powerlaw --unweighted --t0-range 1:2 --fix-t0 5 " + in.string());
+    EXPECT_EQ(both.code, 2);
+    EXPECT_NE(both.err.find("either held or fitted in a range"), std::string::npos) << both.err;
+    const CommandResult missing = run("powerlaw --unweighted --t0-range 1=100:200 " + in.string());
+    EXPECT_EQ(missing.code, 2);
+    EXPECT_NE(missing.err.find("--t0-range gives no value for mu_s = 0.001"), std::string::npos)
+        << missing.err;
+}
+
 TEST_F(PostprocessCli, PowerlawHoldsMuCPerGroup) {
     std::ostringstream t;
     t.precision(17);

@@ -394,3 +394,70 @@ for mc_held in (None, 0.352):
     rows.append(("free" if mc_held is None else mc_held, float(z * z), float(a_best),
                  float(lo_a), float(hi_a)))
 write("divergence_alpha_profile.ref.tsv", ["mu_c", "delta_chi2", "alpha", "low", "high"], rows)
+
+
+# t0 fitted within a range (DivergenceOptions::t0_min, t0_max) that excludes the free optimum
+# (t0 = 502): the fit, and the profile intervals of mu_c and alpha with t0 bounded to it, the
+# other parameters free, relative residuals. scipy's bounded least_squares from several
+# starts; the limits by brentq. No rng.
+T0_RANGE = (520.0, 560.0)
+
+
+def best_bounded(res, starts, lb, ub):
+    best_r = None
+    for p0 in starts:
+        r = optimize.least_squares(res, np.clip(p0, lb, ub), method="trf", bounds=(lb, ub),
+                                   xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=20000)
+        if best_r is None or r.cost < best_r.cost:
+            best_r = r
+    return best_r
+
+
+def ranged_res(lg, al, la, t):
+    return (np.log(t + np.exp(la) * (mu.max() + np.exp(lg) - mu) ** (-al)) - np.log(tbar)) / sig_r
+
+
+gaps_r = np.geomspace(1e-4 * span_r, 10 * span_r, 15)
+lb_r = [np.log(1e-12), 1e-8, -700, T0_RANGE[0]]
+ub_r = [np.log(100 * span_r), 20.0, 700, T0_RANGE[1]]
+
+
+def start_for(g, al, t):
+    u = (mu.max() + g - mu) ** (-al)
+    return [np.log(g), al, np.log(max(np.median((tbar - t) / u), 1e-300)), t]
+
+
+fit_r = best_bounded(lambda p: ranged_res(*p),
+                     [start_for(g, al, t) for g in gaps_r for al in (0.7, 1.3, 2.0)
+                      for t in T0_RANGE], lb_r, ub_r)
+chi2_r = 2 * fit_r.cost
+
+
+def chi2_mu_c_ranged(mc):
+    g = mc - mu.max()
+    r = best_bounded(lambda p: ranged_res(np.log(g), *p),
+                     [start_for(g, al, t)[1:] for al in (0.5, 1.0, 1.5, 2.5, 4.0) for t in T0_RANGE],
+                     lb_r[1:], ub_r[1:])
+    return 2 * r.cost
+
+
+def chi2_alpha_ranged(al):
+    r = best_bounded(lambda p: ranged_res(p[0], al, p[1], p[2]),
+                     [[s[0], s[2], s[3]] for g in gaps_r for t in T0_RANGE
+                      for s in [start_for(g, al, t)]],
+                     [lb_r[0], lb_r[2], lb_r[3]], [ub_r[0], ub_r[2], ub_r[3]])
+    return 2 * r.cost
+
+
+mc_fit, al_fit = mu.max() + np.exp(fit_r.x[0]), fit_r.x[1]
+ex_mc = lambda mc: chi2_mu_c_ranged(mc) - chi2_r - z * z
+ex_al = lambda a: chi2_alpha_ranged(a) - chi2_r - z * z
+write("divergence_t0_range.ref.tsv",
+      ["t0_min", "t0_max", "mu_c", "alpha", "t0", "A", "chi2", "delta_chi2", "mu_c_low",
+       "mu_c_high", "alpha_low", "alpha_high"],
+      [(T0_RANGE[0], T0_RANGE[1], float(mc_fit), float(al_fit), float(fit_r.x[3]),
+        float(np.exp(fit_r.x[2])), float(chi2_r), float(z * z),
+        float(optimize.brentq(ex_mc, mu.max() + 1e-9, mc_fit, xtol=1e-14)),
+        float(optimize.brentq(ex_mc, mc_fit, mc_fit + 0.5, xtol=1e-14)),
+        float(optimize.brentq(ex_al, 1e-3, al_fit, xtol=1e-12)),
+        float(optimize.brentq(ex_al, al_fit, 10.0, xtol=1e-12)))])
