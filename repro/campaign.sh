@@ -9,10 +9,22 @@
 # round: what it ran, why, and mu_c with its interval.
 # Rounds run JOBS at a time on this machine, or, with FLOWARREST_CAMPAIGN_EXECUTOR=slurm, as
 # one Slurm array per round (repro/slurm.sh's task runner and settings).
+# FLOWARREST_CAMPAIGN_T0=measured: before each round the collapse from the dilute start is
+# measured on the campaign's own runs (flow_state.sh on their time series, collapse_time.sh
+# --t0-range: the medians of t_peak and t_settle), and the planner fits t0 within that bracket
+# (postprocess campaign --t0-range) once at least FLOWARREST_CAMPAIGN_T0_RUNS (default 4)
+# runs have settled; unset: t0 free, or as CAMPAIGN_OPTIONS say.
 # Usage: bash repro/campaign.sh DIR BIN SCENE N MU_S P_A JOBS "SIM_OPTIONS" "CAMPAIGN_OPTIONS"
 set -euo pipefail
 dir=$1 bin=$2 scene=$3 n=$4 mu_s=$5 p_a=$6 jobs=$7 sim_options=$8 campaign_options=$9
 executor=${FLOWARREST_CAMPAIGN_EXECUTOR:-local}
+t0_mode=${FLOWARREST_CAMPAIGN_T0:-}
+t0_runs=${FLOWARREST_CAMPAIGN_T0_RUNS:-4}
+case "$t0_mode" in "" | measured) ;; *)
+    echo "campaign.sh: FLOWARREST_CAMPAIGN_T0 must be empty or 'measured' (got '$t0_mode')" >&2
+    exit 2
+    ;;
+esac
 # Records of earlier runs of this scene and options that answer requests instead of runs
 # (':'-separated files; repro/pool.sh, "Replays" in docs/campaign.md).
 pool=${FLOWARREST_CAMPAIGN_POOL:-}
@@ -24,7 +36,7 @@ esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 mkdir -p "$dir/runs"
 stamp="$dir/parameters"
-params="scene=$scene n=$n mu_s=$mu_s p_a=$p_a options=$sim_options campaign=$campaign_options"
+params="scene=$scene n=$n mu_s=$mu_s p_a=$p_a options=$sim_options campaign=$campaign_options${t0_mode:+ t0=$t0_mode}"
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$params" ]; then
     [ -z "$(ls -A "$dir/runs")" ] || {
         echo "campaign.sh: $dir holds runs made with other parameters ($stamp); remove it first" >&2
@@ -39,17 +51,37 @@ collect() { # every finished record, with the header
         xargs -0 -r cat >> "$dir/runs.tsv.tmp"
     mv "$dir/runs.tsv.tmp" "$dir/runs.tsv"
 }
+# The --t0-range of the collapse measured on the runs with a time series (pooled records have
+# none), or nothing while fewer than t0_runs have settled.
+measured_t0_range() {
+    local runs=()
+    mapfile -t runs < <(find "$dir/runs" -name '[0-9]*.series.tsv' | sed 's/\.series\.tsv$/.tsv/' |
+        while read -r r; do [ -s "$r" ] && echo "$r"; done | sort)
+    [ "${#runs[@]}" -ge "$t0_runs" ] || return 0
+    bash "$root/repro/flow_state.sh" "$bin" "${runs[@]}" > "$dir/flow_state.tsv.tmp"
+    mv "$dir/flow_state.tsv.tmp" "$dir/flow_state.tsv"
+    local settled
+    settled=$(awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "t_settle") c = i; next }
+        $c != "NA" { n++ } END { print n + 0 }' "$dir/flow_state.tsv")
+    [ "$settled" -ge "$t0_runs" ] || return 0
+    local range
+    range=$(bash "$root/repro/collapse_time.sh" --t0-range "$dir/flow_state.tsv" 2> "$dir/t0.err") ||
+        { echo "campaign.sh: t0 left free this round: $(cat "$dir/t0.err")" >&2; return 0; }
+    echo "--t0-range ${range#*=}"
+}
 # A resumed campaign continues the numbering of its log.
 round=$(grep -c '^round ' "$log" 2> /dev/null || true)
 round=${round:-0}
 while :; do
     collect
+    t0_option=
+    [ "$t0_mode" != measured ] || t0_option=$(measured_t0_range)
     # shellcheck disable=SC2086
-    "$bin/postprocess" campaign --mu-s "$mu_s" $campaign_options --out "$dir/plan.tsv" \
+    "$bin/postprocess" campaign --mu-s "$mu_s" $campaign_options $t0_option --out "$dir/plan.tsv" \
         "$dir/runs.tsv" 2> "$dir/plan.err" || { cat "$dir/plan.err" >&2; exit 1; }
     round=$((round + 1))
     planned=$(awk 'NR > 2' "$dir/plan.tsv" | wc -l)
-    echo "round $round: $(sed 's/^postprocess: campaign: //' "$dir/plan.err"); running $planned" | tee -a "$log" >&2
+    echo "round $round: $(sed 's/^postprocess: campaign: //' "$dir/plan.err")${t0_option:+ (t0 in ${t0_option#--t0-range })}; running $planned" | tee -a "$log" >&2
     [ "$planned" -gt 0 ] || break
     awk -v p="$p_a" 'NR > 2 { printf "%.10g %s %s %s\n", $1 * p, $2, $3, $4 }' "$dir/plan.tsv" |
         while read -r tau seed t_max extend; do

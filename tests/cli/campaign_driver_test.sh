@@ -62,4 +62,12 @@ FLOWARREST_CAMPAIGN_POOL="$dir/c/runs.tsv" bash "$root/repro/campaign.sh" "$dir/
 [ "$(awk 'NR > 1' "$dir/r/runs.tsv" | cut -f1-8 | sort)" = "$(awk 'NR > 1' "$dir/c/runs.tsv" | cut -f1-8 | sort)" ] ||
     fail "the replay's records differ from the campaign's"
 [ "$(wc -l < "$dir/r/pooled.txt")" -ge "$runs" ] || fail "pooled.txt does not list the $runs runs"
-echo "CampaignDriver: passed ($rounds rounds, $runs runs)"
+# FLOWARREST_CAMPAIGN_T0=measured: the planner fits t0 within the collapse measured on the
+# campaign's own runs, and the log says so; a campaign folder made without it refuses it.
+FLOWARREST_CAMPAIGN_T0=measured bash "$root/repro/campaign.sh" "$dir/m" "$bin" "$root/data/scenes/small.ini" \
+    100 1 1e-4 2 "--gamma-dot-min 5e-7" "$options" 2> "$dir/err5" || { cat "$dir/err5"; fail "the measured-t0 campaign exited nonzero"; }
+grep -q '(t0 in [0-9.e+-]*:[0-9.e+-]*)' "$dir/m/campaign.log" || fail "no round planned with the measured t0: $(cat "$dir/m/campaign.log")"
+[ "$(cut -f1 "$dir/m/flow_state.tsv" | sort -u | grep -c '^1$')" -eq 1 ] || fail "no flow_state.tsv of the campaign's runs"
+if FLOWARREST_CAMPAIGN_T0=measured bash "$root/repro/campaign.sh" "$dir/c" "$bin" "$root/data/scenes/small.ini" \
+    100 1 1e-4 2 "--gamma-dot-min 5e-7" "$options" 2> /dev/null; then fail "a campaign made with t0 free took t0 measured"; fi
+echo "CampaignDriver: passed ($rounds rounds, $runs runs; t0 measured: $(grep -c '(t0 in' "$dir/m/campaign.log") rounds with its range)"

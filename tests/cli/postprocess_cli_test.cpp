@@ -394,6 +394,26 @@ TEST_F(PostprocessCli, PowerlawFitsT0WithinARangePerGroup) {
         << missing.err;
 }
 
+TEST_F(PostprocessCli, CampaignTakesOneT0OrOneRange) {
+    // A campaign is one friction: one held t0 or one LO:HI range, recorded in the comment;
+    // per-group forms, bad numbers and both at once are usage errors with one line.
+    const fs::path in = file("no_runs.tsv", "mu_s\ttau_a\tp_a\tN\tseed\tarrested\tt_c\tt_max\tmu\tphi\tZ\tsteps\twall_s\n");
+    const CommandResult ok = run("campaign --mu-s 1 --t0-range 562.4:794.3 " + in.string());
+    ASSERT_EQ(ok.code, 0) << ok.err;
+    EXPECT_NE(ok.out.find("t0_range=562.4:794.3"), std::string::npos) << ok.out;
+    EXPECT_NE(ok.out.find("ratio"), std::string::npos) << ok.out; // the first bracket's runs
+    const CommandResult held = run("campaign --mu-s 1 --fix-t0 794.3 " + in.string());
+    ASSERT_EQ(held.code, 0) << held.err;
+    EXPECT_NE(held.out.find("fix_t0=794.3"), std::string::npos) << held.out;
+    for (const std::string& bad : {"--t0-range 1=500:800", "--t0-range 800:500", "--fix-t0 1=3",
+                                   "--fix-t0 x", "--fix-t0 500 --t0-range 100:200"}) {
+        const CommandResult r = run("campaign --mu-s 1 " + bad + " " + in.string());
+        EXPECT_EQ(r.code, 2) << bad;
+        EXPECT_EQ(r.out, "") << bad;
+        EXPECT_NE(r.err.find("t0"), std::string::npos) << bad << ": " << r.err;
+    }
+}
+
 TEST_F(PostprocessCli, PowerlawHoldsMuCPerGroup) {
     std::ostringstream t;
     t.precision(17);
