@@ -487,10 +487,14 @@ CampaignStep plan_campaign_step(std::span<const CampaignRun> runs, const Campaig
         }
         if ((!fitted_mu_c || below) && b_extended && b - a > s.bisect_width) {
             request_at(0.5 * (a + b), s.bracket_seeds);
-            step.reason = "b = " + fmt(b) + " did not arrest by " + fmt(horizon) +
+            double b_reach = 0; // b's runs' own t_max, which the horizon may have passed
+            for (const CampaignRun* r : upper->runs)
+                b_reach = std::max(b_reach, r->t_max);
+            step.reason = "b = " + fmt(b) + " did not arrest by " + fmt(b_reach) +
                           (fitted_mu_c ? " though the fit puts it below mu_c"
                                        : " and the fit does not determine mu_c") +
-                          ": bisecting [" + fmt(a) + ", " + fmt(b) + "] at that horizon";
+                          ": bisecting [" + fmt(a) + ", " + fmt(b) + "] at the horizon " +
+                          fmt(horizon);
             return step;
         }
     }
