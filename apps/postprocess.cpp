@@ -9,6 +9,7 @@
 #include "sim/trajectory_io.hpp"
 #include "common/version.hpp"
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 
 #include <cmath>
@@ -387,6 +388,12 @@ postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::
                           std::to_string(screen.options.min_arrested_fraction) + ")");
     const auto table = postprocess::powerlaw_command(load_table(file), columns, options, screen);
     comment << " residuals=" << residuals;
+    for (const char* held : {"fix-mu-c", "fix-t0", "t0-range"})
+        if (vm.count(held)) {
+            std::string key(held);
+            std::replace(key.begin(), key.end(), '-', '_');
+            comment << " " << key << "=" << vm[held].as<std::string>();
+        }
     if (options.side_errors)
         comment << " side_errors=1";
     if (screen.pdg_scale)

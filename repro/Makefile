@@ -98,10 +98,12 @@ $(OUT)/powerlaw_lognormal.tsv: $(OUT)/ensemble.tsv
 $(OUT)/table_lognormal.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_lognormal.tsv
 	$(BIN)/tabulate --out $@ $^
 
-# Beside the paper: both fits against the PRL's values and issue 10's targets.
-$(OUT)/compare.md: $(OUT)/table.tsv $(OUT)/table_lognormal.tsv $(ROOT)/repro/compare_paper.sh
+# Beside the paper: the fits against the PRL's values and issue 10's targets (the third with
+# t0 fitted within the measured collapse, table_t0.tsv).
+$(OUT)/compare.md: $(OUT)/table.tsv $(OUT)/table_lognormal.tsv $(OUT)/table_t0.tsv $(ROOT)/repro/compare_paper.sh
 	{ bash $(ROOT)/repro/compare_paper.sh $(OUT)/table.tsv "mean t_c of arrested runs (PRL)"; echo; \
-	  bash $(ROOT)/repro/compare_paper.sh $(OUT)/table_lognormal.tsv "censored log-normal mean"; } > $@.tmp
+	  bash $(ROOT)/repro/compare_paper.sh $(OUT)/table_lognormal.tsv "censored log-normal mean"; echo; \
+	  bash $(ROOT)/repro/compare_paper.sh $(OUT)/table_t0.tsv "censored log-normal mean, t0 in the measured collapse"; } > $@.tmp
 	mv $@.tmp $@
 
 $(OUT)/table.md: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
