@@ -163,8 +163,8 @@ $(OUT)/fig4.png: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv $(ROOT)/repro/plots/fig
 	bash $(ROOT)/repro/plots/fig4.sh $(OUT)
 
 # Fig. 5: mu_c and phi_c against mu_s with the reference values, and alpha against mu_s.
-$(OUT)/fig5.png: $(OUT)/table.tsv $(ROOT)/repro/plots/fig5.gp
-	gnuplot -e "table='$(OUT)/table.tsv'; out='$(OUT)/fig5'" $(ROOT)/repro/plots/fig5.gp
+$(OUT)/fig5.png: $(OUT)/table.tsv $(OUT)/table_t0.tsv $(ROOT)/repro/plots/fig5.gp
+	gnuplot -e "table='$(OUT)/table.tsv'; table_t0='$(OUT)/table_t0.tsv'; out='$(OUT)/fig5'" $(ROOT)/repro/plots/fig5.gp
 
 # Censored runs continue from their run file to T_EXTEND (simulate --resume --t-max), instead
 # of being rerun; then the tables and figures are remade. Runaway flows (censored before

@@ -1,9 +1,12 @@
 # Fig. 5: mu_c and phi_c against mu_s (measured, with the PRL's stated values and published
 # references; [approx.] = quoted from memory in docs/method.md section 9), and alpha against mu_s.
-# Variables: table (tabulate's TSV), out.
+# Variables: table (tabulate's TSV), out; optional table_t0 (the table of the fit with t0
+# within the measured collapse, table_t0.tsv), drawn beside it (shifted left in mu_s).
 set datafile commentschars "#"
 set datafile missing "NA"
 set datafile separator "\t"
+has_t0 = exists("table_t0")
+t0src = has_t0 ? table_t0 : table
 $prl_mu << EOD
 1.0	0.35
 EOD
@@ -33,6 +36,8 @@ do for [kind in "png pdf"] {
              with yerrorbars pt 7 lc rgb "blue" title "mu_c, 95% profile (this run)", \
          table using 1:((strcol(13) eq "NA" || strcol(13) eq "") && strcol(2) ne "NA" ? $2 : NaN):(strcol(3) eq "NA" ? NaN : $3) every ::1 \
              with yerrorbars pt 7 lc rgb "blue" notitle, \
+         t0src using ($1 * 0.89):(has_t0 && strcol(2) ne "NA" ? $2 : NaN):(strcol(13) eq "NA" ? NaN : $13):(strcol(14) eq "NA" ? 0.8 : $14) every ::1 \
+             with yerrorbars pt 5 lc rgb "orange" title (has_t0 ? "mu_c, t0 in the measured collapse" : ""), \
          table using 1:4:5 every ::1 with yerrorbars pt 6 lc rgb "red" title "phi_c (this run)", \
          $prl_mu using 1:2 with points pt 9 ps 1.5 lc rgb "blue" title "mu_c = 0.35, PRL", \
          $prl_phi using 1:2 with points pt 8 ps 1.5 lc rgb "red" title "phi_c = 0.64 / 0.59, PRL", \
@@ -44,6 +49,8 @@ do for [kind in "png pdf"] {
     plot table using 1:(strcol(6) eq "NA" ? NaN : $6):(strcol(15) eq "NA" ? NaN : $15):(strcol(16) eq "NA" ? 20 : $16) every ::1 with yerrorbars pt 7 lc rgb "dark-green" \
              title "alpha, 95% profile (this run)", \
          table using ($1 * 1.12):(strcol(6) eq "NA" ? NaN : $6):(strcol(7) eq "NA" ? NaN : $7) every ::1 with yerrorbars pt 6 lc rgb "gray50" title "alpha +- se", \
+         t0src using ($1 * 0.89):(has_t0 && strcol(6) ne "NA" ? $6 : NaN):(strcol(15) eq "NA" ? NaN : $15):(strcol(16) eq "NA" ? 20 : $16) every ::1 with yerrorbars pt 5 lc rgb "orange" \
+             title (has_t0 ? "alpha, t0 in the measured collapse (95% profile)" : ""), \
          1 with lines dt 2 lc rgb "black" title "alpha = 1 (PRL, low and high mu_s)"
     unset multiplot
     unset logscale
