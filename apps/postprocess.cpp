@@ -17,6 +17,7 @@
 #include <iostream>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace po = boost::program_options;
 using namespace flowarrest;
@@ -188,64 +189,64 @@ analysis::MeanIntervalOptions mean_interval_options(const po::variables_map& vm)
     return o;
 }
 
+// A number of a per-group option's text (form: the option's syntax, for the message).
 double parse_held_number(const std::string& option, const std::string& text,
-                         const std::string& whole) {
+                         const std::string& whole, const std::string& form = "VALUE") {
     double v = 0;
     if (!cli::parse_number(text, v) || !std::isfinite(v))
         throw ConfigError(option + ": '" + text + "' is not a number (in '" + whole +
-                          "'; expected VALUE or GROUP=VALUE,...)");
+                          "'; expected " + form + " or GROUP=" + form + ",...)");
     return v;
+}
+// FORM for every group, or GROUP=FORM,...: one(text) or, per item, group(GROUP, text).
+template <class One, class Group>
+void parse_per_group(const std::string& option, const std::string& text, const std::string& form,
+                     One one, Group group) {
+    if (text.find('=') == std::string::npos) {
+        one(text);
+        return;
+    }
+    std::stringstream items(text);
+    std::string item;
+    std::set<double> seen;
+    while (std::getline(items, item, ',')) {
+        const auto eq = item.find('=');
+        if (eq == std::string::npos)
+            throw ConfigError(option + ": '" + item + "' is not GROUP=" + form + " (in '" + text + "')");
+        const double key = parse_held_number(option, item.substr(0, eq), text, form);
+        if (!seen.insert(key).second)
+            throw ConfigError(option + ": group " + item.substr(0, eq) + " is given twice");
+        group(key, item.substr(eq + 1));
+    }
 }
 void parse_held(const std::string& option, const std::string& text,
                 postprocess::HeldPerGroup& held) {
-    if (text.find('=') == std::string::npos) {
-        held.all = parse_held_number(option, text, text);
-        return;
-    }
-    std::stringstream items(text);
-    std::string item;
-    while (std::getline(items, item, ',')) {
-        const auto eq = item.find('=');
-        if (eq == std::string::npos)
-            throw ConfigError(option + ": '" + item + "' is not GROUP=VALUE (in '" + text + "')");
-        const double group = parse_held_number(option, item.substr(0, eq), text);
-        const double value = parse_held_number(option, item.substr(eq + 1), text);
-        if (!held.per_group.emplace(group, value).second)
-            throw ConfigError(option + ": group " + item.substr(0, eq) + " is given twice");
-    }
+    parse_per_group(
+        option, text, "VALUE",
+        [&](const std::string& v) { held.all = parse_held_number(option, v, text); },
+        [&](double key, const std::string& v) {
+            held.per_group[key] = parse_held_number(option, v, text);
+        });
 }
-
 // --t0-range LO:HI or GROUP=LO:HI,...: both ends into two maps with the same keys.
 void parse_range(const std::string& option, const std::string& text,
                  postprocess::HeldPerGroup& low, postprocess::HeldPerGroup& high) {
-    auto split = [&](const std::string& item, double& lo, double& hi) {
+    auto split = [&](const std::string& item) {
         const auto colon = item.find(':');
         if (colon == std::string::npos)
             throw ConfigError(option + ": '" + item + "' is not LO:HI (in '" + text + "')");
-        lo = parse_held_number(option, item.substr(0, colon), text);
-        hi = parse_held_number(option, item.substr(colon + 1), text);
+        const double lo = parse_held_number(option, item.substr(0, colon), text, "LO:HI");
+        const double hi = parse_held_number(option, item.substr(colon + 1), text, "LO:HI");
         if (!(lo >= 0 && hi > lo))
             throw ConfigError(option + ": '" + item + "' needs 0 <= LO < HI (in '" + text + "')");
+        return std::pair{lo, hi};
     };
-    double lo = 0, hi = 0;
-    if (text.find('=') == std::string::npos) {
-        split(text, lo, hi);
-        low.all = lo;
-        high.all = hi;
-        return;
-    }
-    std::stringstream items(text);
-    std::string item;
-    while (std::getline(items, item, ',')) {
-        const auto eq = item.find('=');
-        if (eq == std::string::npos)
-            throw ConfigError(option + ": '" + item + "' is not GROUP=LO:HI (in '" + text + "')");
-        const double group = parse_held_number(option, item.substr(0, eq), text);
-        split(item.substr(eq + 1), lo, hi);
-        if (!low.per_group.emplace(group, lo).second)
-            throw ConfigError(option + ": group " + item.substr(0, eq) + " is given twice");
-        high.per_group.emplace(group, hi);
-    }
+    parse_per_group(
+        option, text, "LO:HI",
+        [&](const std::string& v) { std::tie(low.all, high.all) = split(v); },
+        [&](double key, const std::string& v) {
+            std::tie(low.per_group[key], high.per_group[key]) = split(v);
+        });
 }
 
 // campaign: the next round of the adaptive campaign (a records file may have no rows yet).
