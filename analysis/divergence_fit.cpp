@@ -146,19 +146,20 @@ FitSetup set_up_problem(std::span<const double> mu, std::span<const double> tbar
         setup.error = "fixed t0 must be finite and >= 0";
         return setup;
     }
-    const bool t0_ranged = options.t0_min != 0.0 || options.t0_max != std::numeric_limits<double>::infinity();
-    if (t0_ranged) {
+    const bool t0_ranged =
+        options.t0_min != 0.0 || options.t0_max != std::numeric_limits<double>::infinity();
+    if (t0_ranged && options.fix_t0) {
+        setup.error = "t0 is either held or fitted in a range, not both";
+        return setup;
+    }
+    if (t0_ranged && !(std::isfinite(options.t0_min) && options.t0_min >= 0.0 &&
+                       options.t0_max > options.t0_min)) {
         std::ostringstream os;
         os.precision(17);
-        if (options.fix_t0)
-            os << "t0 is either held or fitted in a range, not both";
-        else if (!(std::isfinite(options.t0_min) && options.t0_min >= 0.0 &&
-                   options.t0_max > options.t0_min))
-            os << "t0's range [" << options.t0_min << ", " << options.t0_max
-               << "] must have 0 <= t0_min < t0_max";
+        os << "t0's range [" << options.t0_min << ", " << options.t0_max
+           << "] must have 0 <= t0_min < t0_max";
         setup.error = os.str();
-        if (!setup.error.empty())
-            return setup;
+        return setup;
     }
     Problem& problem = setup.problem;
     problem.residuals = options.residuals;
