@@ -566,10 +566,10 @@ void set_verdict(const FitSetup& setup, const std::vector<double>& xf,
     os << to_string(options.residuals) << " residuals, "
        << (fit.weighted ? "weights from the intervals" : "unweighted")
        << (options.fix_t0 ? ", t0 fixed" : "") << (options.fix_mu_c ? ", mu_c fixed" : "");
-    if (!options.fix_t0 && (options.t0_min != 0.0 || options.t0_max != std::numeric_limits<double>::infinity()))
+    if (!options.fix_t0 &&
+        (options.t0_min != 0.0 || options.t0_max != std::numeric_limits<double>::infinity()))
         os << ", t0 in [" << options.t0_min << ", " << options.t0_max << "]";
-    os
-       << polish_note;
+    os << polish_note;
     if (!fit.std_errors_defined)
         os << "; standard errors undefined (" << fit.dof << " degrees of freedom)";
     if (at_bound) {

@@ -189,7 +189,9 @@ analysis::MeanIntervalOptions mean_interval_options(const po::variables_map& vm)
     return o;
 }
 
-// A number of a per-group option's text (form: the option's syntax, for the message).
+// --fix-mu-c and --fix-t0 (VALUE for every group or GROUP=VALUE,... per group) and --t0-range
+// (LO:HI or GROUP=LO:HI,...). A number of such an option's text (form: its syntax, for the
+// message).
 double parse_held_number(const std::string& option, const std::string& text,
                          const std::string& whole, const std::string& form = "VALUE") {
     double v = 0;
@@ -353,7 +355,6 @@ postprocess::OutputTable boundary_table(const po::variables_map& vm,
     return postprocess::boundary_command(tables, columns, options);
 }
 
-// --fix-mu-c and --fix-t0: VALUE (every group) or GROUP=VALUE,GROUP=VALUE (per group).
 postprocess::OutputTable powerlaw_table(const po::variables_map& vm, const std::string& file,
                                         std::ostringstream& comment) {
     postprocess::PowerlawColumns columns;
