@@ -300,13 +300,9 @@ TEST_F(PostprocessCli, PowerlawPdgScaleWidensOnlyWhatTheScatterDisowns) {
         EXPECT_EQ(text(a.out, c), text(b.out, c)) << c;
 }
 
-// --fix-mu-c: mu_c held per group (GROUP=VALUE,...) or for all; the points at or above it
-// are left out and named; the fit gives alpha and no mu_c error or profile; a group without
-// a value, a group not in the table and text that is not a number are usage errors.
-// --fix-t0 per group (GROUP=VALUE,...), as --fix-mu-c: exact points with t0 = 100 and 300 at the
-// two frictions, each held at its truth, give mu_c and alpha to the optimiser's tolerance and no
-// t0 error; a group without a value, or a value for a group not in the table, is refused.
-TEST_F(PostprocessCli, PowerlawHoldsT0PerGroup) {
+// Exact power laws t0 + 20 / (mu_c - mu) at two frictions, 7 points each: mu_s = 0.001 with
+// mu_c 0.13 and t0 100, mu_s = 1 with mu_c 0.36 and t0 300.
+std::string two_exact_laws_with_t0() {
     std::ostringstream t;
     t.precision(17);
     t << "mu_s\tmu\ttbar\n";
@@ -315,7 +311,17 @@ TEST_F(PostprocessCli, PowerlawHoldsT0PerGroup) {
             const double mu = mu_c * (0.4 + 0.09 * k);
             t << mu_s << "\t" << mu << "\t" << t0 + 20.0 * std::pow(mu_c - mu, -1.0) << "\n";
         }
-    const fs::path in = file("held_t0.tsv", t.str());
+    return t.str();
+}
+
+// --fix-mu-c: mu_c held per group (GROUP=VALUE,...) or for all; the points at or above it
+// are left out and named; the fit gives alpha and no mu_c error or profile; a group without
+// a value, a group not in the table and text that is not a number are usage errors.
+// --fix-t0 per group (GROUP=VALUE,...), as --fix-mu-c: exact points with t0 = 100 and 300 at the
+// two frictions, each held at its truth, give mu_c and alpha to the optimiser's tolerance and no
+// t0 error; a group without a value, or a value for a group not in the table, is refused.
+TEST_F(PostprocessCli, PowerlawHoldsT0PerGroup) {
+    const fs::path in = file("held_t0.tsv", two_exact_laws_with_t0());
     const CommandResult p = run("powerlaw --unweighted --fix-t0 0.001=100,1=300 " + in.string());
     ASSERT_EQ(p.code, 0) << p.err;
     std::istringstream lines(p.out);
@@ -350,15 +356,7 @@ TEST_F(PostprocessCli, PowerlawHoldsT0PerGroup) {
 TEST_F(PostprocessCli, PowerlawFitsT0WithinARangePerGroup) {
     // Exact laws with t0 = 100 and 300: a range holding the truth recovers it; a range below
     // it puts t0 on its upper end (the fit's message says which range); bad ranges refused.
-    std::ostringstream t;
-    t.precision(17);
-    t << "mu_s\tmu\ttbar\n";
-    for (const auto& [mu_s, mu_c, t0] : {std::tuple{0.001, 0.13, 100.0}, std::tuple{1.0, 0.36, 300.0}})
-        for (int k = 0; k < 7; ++k) {
-            const double mu = mu_c * (0.4 + 0.09 * k);
-            t << mu_s << "\t" << mu << "\t" << t0 + 20.0 * std::pow(mu_c - mu, -1.0) << "\n";
-        }
-    const fs::path in = file("range_t0.tsv", t.str());
+    const fs::path in = file("range_t0.tsv", two_exact_laws_with_t0());
     const CommandResult p = run("powerlaw --unweighted --t0-range 0.001=50:150,1=100:200 " + in.string());
     ASSERT_EQ(p.code, 0) << p.err;
     std::istringstream lines(p.out);
@@ -379,7 +377,7 @@ TEST_F(PostprocessCli, PowerlawFitsT0WithinARangePerGroup) {
         ++rows;
     }
     EXPECT_EQ(rows, 2) << p.out;
-    for (const std::string& bad : {"200:100", "1=50", "x:100", "0.001=1:2,0.001=1:3"}) {
+    for (const std::string bad : {"200:100", "1=50", "x:100", "0.001=1:2,0.001=1:3"}) {
         const CommandResult r = run("powerlaw --unweighted --t0-range " + bad + " " + in.string());
         EXPECT_EQ(r.code, 2) << bad;
         EXPECT_NE(r.err.find("--t0-range"), std::string::npos) << r.err;
@@ -405,7 +403,7 @@ TEST_F(PostprocessCli, CampaignTakesOneT0OrOneRange) {
     const CommandResult held = run("campaign --mu-s 1 --fix-t0 794.3 " + in.string());
     ASSERT_EQ(held.code, 0) << held.err;
     EXPECT_NE(held.out.find("fix_t0=794.3"), std::string::npos) << held.out;
-    for (const std::string& bad : {"--t0-range 1=500:800", "--t0-range 800:500", "--fix-t0 1=3",
+    for (const std::string bad : {"--t0-range 1=500:800", "--t0-range 800:500", "--fix-t0 1=3",
                                    "--fix-t0 x", "--fix-t0 500 --t0-range 100:200"}) {
         const CommandResult r = run("campaign --mu-s 1 " + bad + " " + in.string());
         EXPECT_EQ(r.code, 2) << bad;
