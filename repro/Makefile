@@ -98,12 +98,16 @@ $(OUT)/powerlaw_lognormal.tsv: $(OUT)/ensemble.tsv
 $(OUT)/table_lognormal.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_lognormal.tsv
 	$(BIN)/tabulate --out $@ $^
 
-# Beside the paper: the fits against the PRL's values and issue 10's targets (the third with
-# t0 fitted within the measured collapse, table_t0.tsv).
-$(OUT)/compare.md: $(OUT)/table.tsv $(OUT)/table_lognormal.tsv $(OUT)/table_t0.tsv $(ROOT)/repro/compare_paper.sh
+# The fit with t0 within the measured collapse (table_t0.tsv) needs the runs' time series
+# (flow_state.tsv); NO_SERIES=1 (tables_from_records.sh: records alone) leaves it out of
+# compare.md and Fig. 5.
+T0_TABLE := $(if $(filter 1,$(NO_SERIES)),,$(OUT)/table_t0.tsv)
+T0_LABEL := censored log-normal mean; t0 in the measured collapse
+# Beside the paper: the fits against the PRL's values and issue 10's targets.
+$(OUT)/compare.md: $(OUT)/table.tsv $(OUT)/table_lognormal.tsv $(T0_TABLE) $(ROOT)/repro/compare_paper.sh
 	{ bash $(ROOT)/repro/compare_paper.sh $(OUT)/table.tsv "mean t_c of arrested runs (PRL)"; echo; \
-	  bash $(ROOT)/repro/compare_paper.sh $(OUT)/table_lognormal.tsv "censored log-normal mean"; echo; \
-	  bash $(ROOT)/repro/compare_paper.sh $(OUT)/table_t0.tsv "censored log-normal mean, t0 in the measured collapse"; } > $@.tmp
+	  bash $(ROOT)/repro/compare_paper.sh $(OUT)/table_lognormal.tsv "censored log-normal mean"; \
+	  $(if $(T0_TABLE),echo; bash $(ROOT)/repro/compare_paper.sh $(T0_TABLE) "$(T0_LABEL)";) } > $@.tmp
 	mv $@.tmp $@
 
 $(OUT)/table.md: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
@@ -163,8 +167,8 @@ $(OUT)/fig4.png: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv $(ROOT)/repro/plots/fig
 	bash $(ROOT)/repro/plots/fig4.sh $(OUT)
 
 # Fig. 5: mu_c and phi_c against mu_s with the reference values, and alpha against mu_s.
-$(OUT)/fig5.png: $(OUT)/table.tsv $(OUT)/table_t0.tsv $(ROOT)/repro/plots/fig5.gp
-	gnuplot -e "table='$(OUT)/table.tsv'; table_t0='$(OUT)/table_t0.tsv'; out='$(OUT)/fig5'" $(ROOT)/repro/plots/fig5.gp
+$(OUT)/fig5.png: $(OUT)/table.tsv $(T0_TABLE) $(ROOT)/repro/plots/fig5.gp
+	gnuplot -e "table='$(OUT)/table.tsv'; $(if $(T0_TABLE),table_t0='$(T0_TABLE)'; )out='$(OUT)/fig5'" $(ROOT)/repro/plots/fig5.gp
 
 # Censored runs continue from their run file to T_EXTEND (simulate --resume --t-max), instead
 # of being rerun; then the tables and figures are remade. Runaway flows (censored before
