@@ -146,8 +146,7 @@ FitSetup set_up_problem(std::span<const double> mu, std::span<const double> tbar
         setup.error = "fixed t0 must be finite and >= 0";
         return setup;
     }
-    const bool t0_ranged =
-        options.t0_min != 0.0 || options.t0_max != std::numeric_limits<double>::infinity();
+    const bool t0_ranged = options.t0_ranged();
     if (t0_ranged && options.fix_t0) {
         setup.error = "t0 is either held or fitted in a range, not both";
         return setup;
@@ -566,8 +565,7 @@ void set_verdict(const FitSetup& setup, const std::vector<double>& xf,
     os << to_string(options.residuals) << " residuals, "
        << (fit.weighted ? "weights from the intervals" : "unweighted")
        << (options.fix_t0 ? ", t0 fixed" : "") << (options.fix_mu_c ? ", mu_c fixed" : "");
-    if (!options.fix_t0 &&
-        (options.t0_min != 0.0 || options.t0_max != std::numeric_limits<double>::infinity()))
+    if (!options.fix_t0 && options.t0_ranged())
         os << ", t0 in [" << options.t0_min << ", " << options.t0_max << "]";
     os << polish_note;
     if (!fit.std_errors_defined)

@@ -29,6 +29,9 @@ struct DivergenceOptions {
     // value and leaving it free.
     double t0_min = 0.0;
     double t0_max = std::numeric_limits<double>::infinity();
+    bool t0_ranged() const {
+        return t0_min != 0.0 || t0_max != std::numeric_limits<double>::infinity();
+    }
     // Hold mu_c at mu_c_value (above every mu) and fit alpha, t0 and A only: the exponent
     // given a critical point measured another way (the steady-flow mu_1 of the critical
     // state, say), when the points do not reach close enough to mu_c to place it themselves.
