@@ -5,7 +5,7 @@
 # says done. State = the run files under DIR/runs/<tau>/<seed>.*: an interrupted campaign
 # resumes where it stopped (finished runs are kept, an interrupted run resumes bit for bit).
 # Then the grid pipeline's tables from the same records: runs.tsv, ensemble.tsv, powerlaw.tsv,
-# powerlaw_lognormal.tsv, table.tsv, table_lognormal.tsv. DIR/campaign.log has one line per
+# powerlaw_lognormal.tsv, table.tsv, table_lognormal.tsv (the power law with the planner's t0). DIR/campaign.log has one line per
 # round: what it ran, why, and mu_c with its interval.
 # Rounds run JOBS at a time on this machine, or, with FLOWARREST_CAMPAIGN_EXECUTOR=slurm, as
 # one Slurm array per round (repro/slurm.sh's task runner and settings).
@@ -126,10 +126,14 @@ done
 # The grid pipeline's tables from the campaign's records, with the interval of the group means
 # the campaign planned with (its --mean-interval and --mean-min-arrested, when given).
 read -r -a mean_options <<< "$(grep -oE -- '--mean-(interval|min-arrested)[ =][^ ]+' <<< "$campaign_options" | tr '\n' ' ')"
+# The power law with the t0 the planner fitted with (its --fix-t0 or --t0-range, or the last
+# round's measured range): a free fit of a bracketed campaign's records can stay undetermined
+# where the planner's is not (docs/campaign.md, session 21).
+read -r -a t0_fit_options <<< "$(grep -oE -- '--(fix-t0|t0-range)[ =][^ ]+' <<< "$campaign_options $t0_option" | tr '\n' ' ')"
 "$bin/postprocess" ensemble --resamples 20000 "${mean_options[@]}" --out "$dir/ensemble.tsv" "$dir/runs.tsv"
-"$bin/postprocess" powerlaw --out "$dir/powerlaw.tsv" "$dir/ensemble.tsv" || true
+"$bin/postprocess" powerlaw "${t0_fit_options[@]}" --out "$dir/powerlaw.tsv" "$dir/ensemble.tsv" || true
 "$bin/postprocess" powerlaw --tbar-column ln_mean --lo-column ln_mean_lo --hi-column ln_mean_hi \
-    --min-arrested-fraction 0 --out "$dir/powerlaw_lognormal.tsv" "$dir/ensemble.tsv" || true
+    --min-arrested-fraction 0 "${t0_fit_options[@]}" --out "$dir/powerlaw_lognormal.tsv" "$dir/ensemble.tsv" || true
 for v in "" _lognormal; do
     [ -s "$dir/powerlaw$v.tsv" ] && "$bin/tabulate" --out "$dir/table$v.tsv" "$dir/ensemble.tsv" "$dir/powerlaw$v.tsv"
 done

@@ -68,6 +68,17 @@ FLOWARREST_CAMPAIGN_T0=measured bash "$root/repro/campaign.sh" "$dir/m" "$bin" "
     100 1 1e-4 2 "--gamma-dot-min 5e-7" "$options" 2> "$dir/err5" || { cat "$dir/err5"; fail "the measured-t0 campaign exited nonzero"; }
 grep -q '(t0 in [0-9.e+-]*:[0-9.e+-]*)' "$dir/m/campaign.log" || fail "no round planned with the measured t0: $(cat "$dir/m/campaign.log")"
 [ "$(cut -f1 "$dir/m/flow_state.tsv" | sort -u | grep -c '^1$')" -eq 1 ] || fail "no flow_state.tsv of the campaign's runs"
+# Its tables are fitted with the range of its last round, the planner's own t0.
+last_range=$(grep -o '(t0 in [^)]*)' "$dir/m/campaign.log" | tail -1 | sed 's/(t0 in \(.*\))/\1/')
+for table in powerlaw powerlaw_lognormal; do
+    [ -s "$dir/m/$table.tsv" ] || fail "the measured-t0 campaign wrote no $table.tsv"
+    comment=$(head -1 "$dir/m/$table.tsv")
+    [[ "$comment" == *"t0_range="* ]] || fail "$table.tsv was not fitted with the planner's t0 range: $comment"
+    range=$(sed 's/.*t0_range=\([^ ]*\).*/\1/' <<< "$comment")
+    awk -v a="$range" -v b="$last_range" 'BEGIN { split(a, x, ":"); split(b, y, ":")
+        exit !(x[1] - y[1] <= 1e-6 * y[2] && y[1] - x[1] <= 1e-6 * y[2] && x[2] - y[2] <= 1e-6 * y[2] && y[2] - x[2] <= 1e-6 * y[2]) }' ||
+        fail "$table.tsv's t0 range $range is not the last round's $last_range"
+done
 if FLOWARREST_CAMPAIGN_T0=measured bash "$root/repro/campaign.sh" "$dir/c" "$bin" "$root/data/scenes/small.ini" \
     100 1 1e-4 2 "--gamma-dot-min 5e-7" "$options" 2> /dev/null; then fail "a campaign made with t0 free took t0 measured"; fi
 echo "CampaignDriver: passed ($rounds rounds, $runs runs; t0 measured: $(grep -c '(t0 in' "$dir/m/campaign.log") rounds with its range)"
