@@ -65,10 +65,22 @@ $(OUT)/run_list: FORCE
 	@printf '%s\n' $(RUNS) > $@.new
 	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
 
+# RECORDS=FILE (with OUT=DIR): the statistics, tables and figures of a file of records instead
+# of the scale's runs (e.g. several sessions' runs of one scene pooled; any ratios and seeds);
+# `make RECORDS=FILE OUT=DIR records`. The scale names the scene only for Fig. 2 and the stamps,
+# which records mode does not make.
+ifneq ($(RECORDS),)
+$(OUT)/runs.tsv: $(RECORDS)
+	@mkdir -p $(@D)
+	@head -1 $< | grep -q '^mu_s	tau_a	' || { echo "make: RECORDS=$<: not a file of simulate's records (no header)" >&2; exit 2; }
+	cp $< $@.tmp
+	mv $@.tmp $@
+else
 $(OUT)/runs.tsv: $(RUNS) $(OUT)/run_list
 	$(BIN)/simulate --record-columns > $@.tmp
 	cat $(RUNS) >> $@.tmp
 	mv $@.tmp $@
+endif
 
 # Outcome per group: arrested, censored at t_max, runaway; mu and phi of the arrested runs.
 $(OUT)/groups.tsv: $(OUT)/runs.tsv $(ROOT)/repro/summarize_runs.sh
@@ -98,17 +110,27 @@ $(OUT)/powerlaw_lognormal.tsv: $(OUT)/ensemble.tsv
 $(OUT)/table_lognormal.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_lognormal.tsv
 	$(BIN)/tabulate --out $@ $^
 
-# The fit with t0 within the measured collapse (table_t0.tsv) needs the runs' time series
-# (flow_state.tsv); NO_SERIES=1 (tables_from_records.sh: records alone) leaves it out of
+# The fits with t0 within the measured collapse (table_t0.tsv, table_t0_arrested.tsv) need the
+# runs' time series (flow_state.tsv), or the collapse given as T0_RANGE (postprocess powerlaw's
+# --t0-range, e.g. "1=562.4:794.3,0.065=794.3:1190": a committed collapse_time.tsv's brackets);
+# NO_SERIES=1 (tables_from_records.sh: records alone) without T0_RANGE leaves them out of
 # compare.md and Fig. 5.
-T0_TABLE := $(if $(filter 1,$(NO_SERIES)),,$(OUT)/table_t0.tsv)
+T0_RANGE ?=
+T0_TABLE := $(if $(and $(filter 1,$(NO_SERIES)),$(if $(T0_RANGE),,no range)),,$(OUT)/table_t0.tsv)
+T0_TABLES := $(if $(T0_TABLE),$(T0_TABLE) $(OUT)/table_t0_arrested.tsv)
 T0_LABEL := censored log-normal mean; t0 in the measured collapse
 # Beside the paper: the fits against the PRL's values and issue 10's targets.
-$(OUT)/compare.md: $(OUT)/table.tsv $(OUT)/table_lognormal.tsv $(T0_TABLE) $(ROOT)/repro/compare_paper.sh
+$(OUT)/compare.md: $(OUT)/table.tsv $(OUT)/table_lognormal.tsv $(T0_TABLES) $(ROOT)/repro/compare_paper.sh
 	{ bash $(ROOT)/repro/compare_paper.sh $(OUT)/table.tsv "mean t_c of arrested runs (PRL)"; echo; \
 	  bash $(ROOT)/repro/compare_paper.sh $(OUT)/table_lognormal.tsv "censored log-normal mean"; \
-	  $(if $(T0_TABLE),echo; bash $(ROOT)/repro/compare_paper.sh $(T0_TABLE) "$(T0_LABEL)";) } > $@.tmp
+	  $(if $(T0_TABLE),echo; bash $(ROOT)/repro/compare_paper.sh $(T0_TABLE) "$(T0_LABEL)"; \
+	  echo; bash $(ROOT)/repro/compare_paper.sh $(OUT)/table_t0_arrested.tsv "mean t_c of arrested runs (PRL); t0 in the measured collapse";) } > $@.tmp
 	mv $@.tmp $@
+
+# Every table, the comparison and Figs. 3-5 of RECORDS (above).
+.PHONY: records
+records: $(OUT)/groups.tsv $(OUT)/table.tsv $(OUT)/table.md $(OUT)/table_lognormal.tsv $(T0_TABLES) \
+    $(OUT)/compare.md $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/fig5.png
 
 $(OUT)/table.md: $(OUT)/ensemble.tsv $(OUT)/powerlaw.tsv
 	$(BIN)/tabulate --format markdown --out $@ $^
@@ -134,16 +156,23 @@ $(OUT)/boundary_arrest.tsv: $(OUT)/runs.tsv
 # bracket [median t_peak, median t_settle] (session 21; session 20 held it at t_settle), so
 # that alpha is not traded against a free t0 (docs/statistics.md); the table of record stays
 # table.tsv's free fit.
+# The same bracket for the PRL's mean of the arrested runs: powerlaw_t0_arrested.tsv.
 .PHONY: collapse
-collapse: $(OUT)/collapse_time.tsv $(OUT)/table_t0.tsv
+collapse: $(OUT)/collapse_time.tsv $(OUT)/table_t0.tsv $(OUT)/table_t0_arrested.tsv
 $(OUT)/collapse_time.tsv: $(OUT)/flow_state.tsv $(ROOT)/repro/collapse_time.sh $(ROOT)/repro/median.awk
 	bash $(ROOT)/repro/collapse_time.sh $< > $@.tmp
 	mv $@.tmp $@
-$(OUT)/powerlaw_t0.tsv: $(OUT)/ensemble.tsv $(OUT)/flow_state.tsv $(ROOT)/repro/collapse_time.sh
+T0_RANGE_SOURCE := $(if $(T0_RANGE),,$(OUT)/flow_state.tsv $(ROOT)/repro/collapse_time.sh)
+T0_RANGE_ARGUMENT = $(or $(T0_RANGE),$$(bash $(ROOT)/repro/collapse_time.sh --t0-range $(OUT)/flow_state.tsv))
+$(OUT)/powerlaw_t0.tsv: $(OUT)/ensemble.tsv $(T0_RANGE_SOURCE)
 	$(BIN)/postprocess powerlaw --tbar-column ln_mean --lo-column ln_mean_lo \
 	    --hi-column ln_mean_hi --min-arrested-fraction 0 \
-	    --t0-range "$$(bash $(ROOT)/repro/collapse_time.sh --t0-range $(OUT)/flow_state.tsv)" --out $@ $<
+	    --t0-range "$(T0_RANGE_ARGUMENT)" --out $@ $<
+$(OUT)/powerlaw_t0_arrested.tsv: $(OUT)/ensemble.tsv $(T0_RANGE_SOURCE)
+	$(BIN)/postprocess powerlaw --t0-range "$(T0_RANGE_ARGUMENT)" --out $@ $<
 $(OUT)/table_t0.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_t0.tsv
+	$(BIN)/tabulate --out $@ $^
+$(OUT)/table_t0_arrested.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_t0_arrested.tsv
 	$(BIN)/tabulate --out $@ $^
 
 # Fig. 2: gamma_dot(t) and phi(t) of seed 1 at every stress of one friction, with the scene's

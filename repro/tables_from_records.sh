@@ -34,8 +34,8 @@ awk -F'\t' -v out="$out" '
     END { printf "tables_from_records.sh: %d records placed, %d left out\n", placed, missing > "/dev/stderr" }
 ' "$out/frictions.tmp" "$out/paths.tmp" "$records"
 rm -f "$out/frictions.tmp" "$out/paths.tmp"
-# Everything of `make all` but Fig. 2 and the fit with t0 in the measured collapse, which
-# read the runs' time series (not in the records).
+# Everything of `make all` but Fig. 2 and, unless T0_RANGE=... is given, the fits with t0 in the
+# measured collapse, which read the runs' time series (not in the records).
 "${mk[@]}" DONE_ONLY=1 STAMPS_FROZEN=1 NO_SERIES=1 \
     "$out/groups.tsv" "$out/table.tsv" "$out/table.md" "$out/table_lognormal.tsv" \
     "$out/compare.md" "$out/fig3.png" "$out/fig4.png" "$out/fig5.png"
