@@ -103,3 +103,7 @@ add_test(NAME FlowState.KnownSlopePeakAndSettleOfASyntheticRun
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/flow_state_test.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:simulate>)
 set_tests_properties(FlowState.KnownSlopePeakAndSettleOfASyntheticRun PROPERTIES TIMEOUT 60)
+# repro/pool_records.sh (several files of records into one, one record per run).
+add_test(NAME PoolRecords.OneRecordPerRunTheLongestFirst
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/pool_records_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(PoolRecords.OneRecordPerRunTheLongestFirst PROPERTIES TIMEOUT 60)
