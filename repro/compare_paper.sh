@@ -51,12 +51,14 @@ function in_range(v, lo, hi) { return (v >= lo && v <= hi) ? "yes" : sprintf("no
         printf "| mu_c bracket (model-free) | %s | %s | [%.2f, %.2f] | (%.3f, %s) | %s | -- |\n", key, paper_mu[key],
             lo_mu[key], hi_mu[key], bl, (num(bh) ? sprintf("%.3f", bh) : "none flowed"),
             ((num(bh) ? bh : 1e9) >= lo_mu[key] && bl <= hi_mu[key] ? "overlaps" : sprintf("no (by %.3f)", bl > hi_mu[key] ? bl - hi_mu[key] : lo_mu[key] - bh))
-    if (num(pc) && num(pce)) {
+    # A phi_c read from one arrested run (tabulate leaves its error NA) is shown, said so.
+    if (num(pc)) {
+        pci = num(pce) ? interval(pc, pce) : sprintf("%.3f (no interval: one arrested run at that ratio)", pc)
         if (key == "0.065")
-            printf "| phi_c | %s | between | between the two ends | %s | see the ends | -- |\n", key, interval(pc, pce)
+            printf "| phi_c | %s | between | between the two ends | %s | see the ends | -- |\n", key, pci
         else
             printf "| phi_c | %s | %.2f | [%.2f, %.2f] | %s | %s | -- |\n", key, phi[key], phi[key] - 0.01, phi[key] + 0.01,
-                interval(pc, pce), in_range(pc, phi[key] - 0.01, phi[key] + 0.01)
+                pci, in_range(pc, phi[key] - 0.01, phi[key] + 0.01)
     } else
         printf "| phi_c | %s | %s | -- | not determined | -- | -- |\n", key, (key == "0.065" ? "between" : phi[key])
     if (num(al) && num(ale))
