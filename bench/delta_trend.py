@@ -3,7 +3,8 @@
 ensemble table (postprocess ensemble's columns mu_s, mu, delta), Spearman's rank correlation
 of Delta with the measured mu, and its one-sided permutation p (the chance that Delta put in
 random order rises at least as much): a test of "rising" that assumes no shape of the rise.
-Groups without a Delta (no arrest) are left out. Debian's python3-scipy (scripts/setup.sh).
+Groups without a Delta (no arrest), or with one arrested run (whose Delta is 0 by
+construction), are left out. Debian's python3-scipy (scripts/setup.sh).
     /usr/bin/python3 bench/delta_trend.py ENSEMBLE.tsv [PERMUTATIONS]
 Output: TSV, one row per mu_s: groups, rho, p, the smallest and largest Delta.
 """
@@ -26,9 +27,12 @@ def main():
     if missing:
         sys.exit(f"delta_trend.py: {sys.argv[1]}: no column {missing[0]} (postprocess ensemble's table?)")
     col = {k: header.index(k) for k in ("mu_s", "mu", "delta")}
+    arrested = header.index("n_arrested") if "n_arrested" in header else None
     groups = {}
     for r in rows:
         if "NA" in (r[col["mu"]], r[col["delta"]]):
+            continue
+        if arrested is not None and int(r[arrested]) < 2:
             continue
         groups.setdefault(r[col["mu_s"]], []).append((float(r[col["mu"]]), float(r[col["delta"]])))
     print("mu_s\tgroups\tspearman_rho\tp_rising\tdelta_min\tdelta_max")
