@@ -70,11 +70,13 @@ $(OUT)/run_list: FORCE
 # `make RECORDS=FILE OUT=DIR records`. The scale names the scene only for Fig. 2 and the stamps,
 # which records mode does not make.
 ifneq ($(RECORDS),)
+ifneq ($(abspath $(RECORDS)),$(abspath $(OUT)/runs.tsv)) # else the records are runs.tsv itself
 $(OUT)/runs.tsv: $(RECORDS)
 	@mkdir -p $(@D)
 	@head -1 $< | grep -q '^mu_s	tau_a	' || { echo "make: RECORDS=$<: not a file of simulate's records (no header)" >&2; exit 2; }
 	cp $< $@.tmp
 	mv $@.tmp $@
+endif
 else
 $(OUT)/runs.tsv: $(RUNS) $(OUT)/run_list
 	$(BIN)/simulate --record-columns > $@.tmp
