@@ -156,8 +156,8 @@ $(OUT)/boundary_arrest.tsv: $(OUT)/runs.tsv
 # t0 measured (session 20): the collapse from the dilute start per friction (flow_state.tsv's
 # t_peak and t_settle), and the censored log-normal fit with t0 fitted within each friction's
 # bracket [median t_peak, median t_settle] (session 21; session 20 held it at t_settle), so
-# that alpha is not traded against a free t0 (docs/statistics.md); the table of record stays
-# table.tsv's free fit.
+# that alpha is not traded against a free t0 (docs/statistics.md); table.tsv stays the PRL's
+# free fit (issue 10's table of record is table_t0.tsv: docs/reproduction.md, session 22).
 # The same bracket for the PRL's mean of the arrested runs: powerlaw_t0_arrested.tsv.
 .PHONY: collapse
 collapse: $(OUT)/collapse_time.tsv $(OUT)/table_t0.tsv $(OUT)/table_t0_arrested.tsv
