@@ -2,7 +2,7 @@
 # Replicas per ratio and bootstrap resamples B against what they buy (issue 12), from runs
 # already made (no simulation): a file of simulate records with several ratios at one friction.
 #   bash bench/replicas_resamples.sh [RUNS.tsv [MU_S [TAU_A]]]
-# (defaults: docs/results/laptop/runs.tsv, mu_s = 1, the B study at tau_a = 3.4e-5)
+# (defaults: docs/results/laptop_mixed/runs.tsv, mu_s = 1, the B study at tau_a = 3.4e-5)
 # Table 1, replicas: the first n seeds of every ratio (n = 3, 6, 12, 24; a ratio with fewer
 # seeds keeps them all): runs, particle-steps, the median relative half-width of the censored
 # log-normal mean's 95% interval over the ratios, and mu_c with its 95% half-width from the
@@ -14,7 +14,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FLOWARREST_BUILD_DIR:-$root/build}/bin"
 source "$root/bench/lib.sh"
-runs=${1:-$root/docs/results/laptop/runs.tsv}
+runs=${1:-$root/docs/results/laptop_mixed/runs.tsv}
 mu_s=${2:-1}
 tau=${3:-3.4e-5}
 work=$(mktemp -d)

@@ -5,11 +5,11 @@
 # made: the censored log-normal power law (the default) and the PRL's mean of the arrested
 # runs (points where fewer than half arrested left out).
 #   bash bench/tmax_censoring.sh [RUNS.tsv [MU_S [T...]]]
-# (defaults: docs/results/laptop/runs.tsv, mu_s = 1, T = 2500 5000 10000 15000 20000)
+# (defaults: docs/results/laptop_mixed/runs.tsv, mu_s = 1, T = 2500 5000 10000 15000 20000)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FLOWARREST_BUILD_DIR:-$root/build}/bin"
-runs=${1:-$root/docs/results/laptop/runs.tsv}
+runs=${1:-$root/docs/results/laptop_mixed/runs.tsv}
 mu_s=${2:-1}
 shift $(( $# > 2 ? 2 : $# ))
 times=${*:-2500 5000 10000 15000 20000}
