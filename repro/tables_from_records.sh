@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The tables, fits, figures and comparison of a scale from a file of records alone (a
-# committed runs.tsv, e.g. docs/results/laptop/runs.tsv), without the run files: each record
+# committed runs.tsv, e.g. docs/results/laptop_mixed/runs.tsv), without the run files: each record
 # is put where the scale's run would write it, then the pipeline runs on the runs present
 # (make DONE_ONLY=1 STAMPS_FROZEN=1, every output but Fig. 2, which needs the time series). Records are matched to the scale's runs by
 # (mu_s, tau_a, seed); a record outside the scale is reported and left out, so widen the
