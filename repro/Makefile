@@ -119,7 +119,7 @@ $(OUT)/table_lognormal.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_lognormal.tsv
 # compare.md and Fig. 5.
 T0_RANGE ?=
 T0_TABLE := $(if $(and $(filter 1,$(NO_SERIES)),$(if $(T0_RANGE),,no range)),,$(OUT)/table_t0.tsv)
-T0_TABLES := $(if $(T0_TABLE),$(T0_TABLE) $(OUT)/table_t0_arrested.tsv)
+T0_TABLES := $(if $(T0_TABLE),$(T0_TABLE) $(OUT)/table_t0.md $(OUT)/table_t0_arrested.tsv)
 T0_LABEL := censored log-normal mean; t0 in the measured collapse
 # Beside the paper: the fits against the PRL's values and issue 10's targets.
 $(OUT)/compare.md: $(OUT)/table.tsv $(OUT)/table_lognormal.tsv $(T0_TABLES) $(ROOT)/repro/compare_paper.sh
@@ -160,7 +160,7 @@ $(OUT)/boundary_arrest.tsv: $(OUT)/runs.tsv
 # free fit (issue 10's table of record is table_t0.tsv: docs/reproduction.md, session 22).
 # The same bracket for the PRL's mean of the arrested runs: powerlaw_t0_arrested.tsv.
 .PHONY: collapse
-collapse: $(OUT)/collapse_time.tsv $(OUT)/table_t0.tsv $(OUT)/table_t0_arrested.tsv
+collapse: $(OUT)/collapse_time.tsv $(OUT)/table_t0.tsv $(OUT)/table_t0.md $(OUT)/table_t0_arrested.tsv
 $(OUT)/collapse_time.tsv: $(OUT)/flow_state.tsv $(ROOT)/repro/collapse_time.sh $(ROOT)/repro/median.awk
 	bash $(ROOT)/repro/collapse_time.sh $< > $@.tmp
 	mv $@.tmp $@
@@ -174,6 +174,9 @@ $(OUT)/powerlaw_t0_arrested.tsv: $(OUT)/ensemble.tsv $(T0_RANGE_SOURCE)
 	$(BIN)/postprocess powerlaw --t0-range "$(T0_RANGE_ARGUMENT)" --out $@ $<
 $(OUT)/table_t0.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_t0.tsv
 	$(BIN)/tabulate --out $@ $^
+# The same table in Markdown: issue 10's table of record as a paper prints it.
+$(OUT)/table_t0.md: $(OUT)/ensemble.tsv $(OUT)/powerlaw_t0.tsv
+	$(BIN)/tabulate --format markdown --out $@ $^
 $(OUT)/table_t0_arrested.tsv: $(OUT)/ensemble.tsv $(OUT)/powerlaw_t0_arrested.tsv
 	$(BIN)/tabulate --out $@ $^
 

@@ -11,7 +11,7 @@ for f in fig2 fig3 fig4 fig5; do
     done
 done
 for f in table.tsv table.md ensemble.tsv powerlaw.tsv runs.tsv flow_state.tsv boundary_flow.tsv boundary_arrest.tsv \
-         collapse_time.tsv powerlaw_t0.tsv table_t0.tsv powerlaw_t0_arrested.tsv table_t0_arrested.tsv; do
+         collapse_time.tsv powerlaw_t0.tsv table_t0.tsv table_t0.md powerlaw_t0_arrested.tsv table_t0_arrested.tsv; do
     if [ ! -s "$out/$f" ]; then echo "check_outputs: missing or empty $out/$f" >&2; status=1; fi
 done
 frictions=$(tail -n +3 "$out/table.tsv" | wc -l)
@@ -23,7 +23,7 @@ redo=$(mktemp -d)
 t0_range=$(bash "$root/repro/collapse_time.sh" --t0-range "$out/flow_state.tsv")
 if bash "$root/repro/tables_from_records.sh" "${1:-smoke}" "$out/runs.tsv" "$redo" \
         "${FLOWARREST_BUILD_DIR:-$root/build}/bin" T0_RANGE="$t0_range" > "$redo.log" 2>&1; then
-    for f in groups.tsv ensemble.tsv powerlaw.tsv table.tsv table.md powerlaw_t0.tsv table_t0.tsv \
+    for f in groups.tsv ensemble.tsv powerlaw.tsv table.tsv table.md powerlaw_t0.tsv table_t0.tsv table_t0.md \
              powerlaw_t0_arrested.tsv table_t0_arrested.tsv compare.md; do
         if ! cmp -s <(grep -v '^#' "$out/$f") <(grep -v '^#' "$redo/$f"); then
             echo "check_outputs: $f redone from runs.tsv differs from the pipeline's" >&2
@@ -40,7 +40,7 @@ rm -rf "$redo"
 redo=$(mktemp -d)
 if make -s -C "$root/repro" SCALE="${1:-smoke}" RECORDS="$out/runs.tsv" OUT="$redo" T0_RANGE="$t0_range" \
         BIN="${FLOWARREST_BUILD_DIR:-$root/build}/bin" records > "$redo.log" 2>&1; then
-    for f in ensemble.tsv table.tsv table_lognormal.tsv table_t0.tsv table_t0_arrested.tsv compare.md fig3.png fig4.png fig5.png; do
+    for f in ensemble.tsv table.tsv table_lognormal.tsv table_t0.tsv table_t0.md table_t0_arrested.tsv compare.md fig3.png fig4.png fig5.png; do
         [ -s "$redo/$f" ] || { echo "check_outputs: records mode made no $f" >&2; status=1; }
     done
     if ! cmp -s <(grep -v '^#' "$out/table.tsv") <(grep -v '^#' "$redo/table.tsv"); then
