@@ -6,9 +6,9 @@
 # `SEEDS_<friction>_<tau>=...`). The record itself was gathered on this grid over sessions
 # 10-23 (some ratios have more seeds, the campaigns' extra ratios at mu_s = 0.065, censored runs
 # extended to 1.8e5-2e5) and its tables are remade with `make RECORDS=... records` (README).
-# A fresh `make -C repro SCALE=laptop_record -j 2` is 676 runs (the record's 796 runs cost
-# 7.5e11 particle-steps, about 13 core-hours at today's speed); then `make ... extend T_EXTEND=1.8e5` for the runs near mu_c
-# still flowing.
+# A fresh `make -C repro SCALE=laptop_record -j 2` is 676 runs (the record's 828 runs cost
+# 8.2e11 particle-steps, about 14 core-hours at today's speed); then
+# `make ... extend T_EXTEND=1.8e5` for the runs near mu_c still flowing.
 # SCALE=laptop_cauchy keeps the session-11 grid (t_max 2e4, 8 seeds) that the campaign
 # comparisons of docs/campaign.md were made against.
 include $(ROOT)/repro/scales/laptop_cauchy.mk
