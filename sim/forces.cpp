@@ -131,9 +131,10 @@ void pair_forces_for_rows_reference(const ContactParams& params_in, const Mat3& 
 // pair order, so every sum is taken in the reference kernel's order: the results are the
 // same bit for bit.
 // What pass 2b does with each contact's force and torque: add them to both particles (one
-// thread), or leave them in the contact arrays for the owners' scatter (several threads),
-// noting the contacts whose j lies beyond the rows' owner (`outgoing`).
-enum class Pass2b { scatter, deferred };
+// thread), or, on several threads (`owned`), add them to those of the rows' owner's particles
+// that no earlier thread's pair reaches, noting the contacts whose j lies beyond the rows'
+// owner (`outgoing`) and those with a side left for after the barrier (`deferred`).
+enum class Pass2b { scatter, owned };
 
 // kEnergy: sum the elastic energy of the contacts (ForceScratch::potential_energy).
 template <bool kFriction, Pass2b kMode, bool kEnergy>
@@ -143,7 +144,9 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
                                   const Particles& pt, Particles& pt_out, ForceScratch& scratch,
                                   std::size_t row_begin, std::size_t row_end,
                                   ForceSums& block_sums, std::size_t owner_end = 0,
-                                  std::vector<std::int32_t>* outgoing = nullptr) {
+                                  std::vector<std::int32_t>* outgoing = nullptr,
+                                  std::vector<std::int32_t>* deferred = nullptr,
+                                  const std::uint8_t* incoming = nullptr) {
     constexpr bool kScatter = kMode == Pass2b::scatter;
     const ContactParams params = params_in;
     const Mat3 L = L_in;
@@ -301,28 +304,38 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
         pass_2a(std::true_type{});
     else
         pass_2a(std::false_type{});
-    // Pass 2b, in contact order: add to the particles (or leave for the owners' scatter) and
-    // to the block's sums.
+    // Pass 2b, in contact order: add to the particles (the owned ones only, on several
+    // threads) and to the block's sums.
     for (k = p_begin; k < k_end; ++k) {
         const auto p = static_cast<std::size_t>(touch_pair[k]);
         const auto i = static_cast<std::size_t>(touch_row[k]);
         const auto j = static_cast<std::size_t>(pair_j[p]);
         const Vec3 force(out_f[3 * k], out_f[3 * k + 1], out_f[3 * k + 2]);
+        // Several threads: i is always the owner's; j may be a later thread's. A particle that
+        // an earlier thread's pair reaches gets every term after the barrier, in order.
+        bool add_i = true, add_j = true;
+        if constexpr (!kScatter) {
+            const bool later_j = j >= owner_end;
+            add_i = incoming[i] == 0;
+            add_j = !later_j && incoming[j] == 0;
+            if (later_j)
+                outgoing->push_back(static_cast<std::int32_t>(k));
+            if (!add_i || (!later_j && !add_j))
+                deferred->push_back(static_cast<std::int32_t>(k));
+        }
         if constexpr (kFriction) {
             const Vec3 n_cross_ft(out_t[3 * k], out_t[3 * k + 1], out_t[3 * k + 2]);
-            if constexpr (kScatter) {
+            if (add_i)
                 pt_out.torque[i] -= out_arm[2 * k] * n_cross_ft;
+            if (add_j)
                 pt_out.torque[j] -= out_arm[2 * k + 1] * n_cross_ft;
-            }
             sums.sliding += out_slide[k];
             springs[p].xi = Vec3(out_xi[3 * k], out_xi[3 * k + 1], out_xi[3 * k + 2]);
         }
-        if constexpr (kScatter) {
+        if (add_i)
             pt_out.force[i] += force;
+        if (add_j)
             pt_out.force[j] -= force;
-        } else if (j >= owner_end) {
-            outgoing->push_back(static_cast<std::int32_t>(k));
-        }
         sums.virial.noalias() += touch_r[k] * force.transpose();
         if constexpr (kEnergy)
             sums.potential_energy += out_e[k];
@@ -414,13 +427,29 @@ std::pair<std::int64_t, std::int64_t> balanced_block_range(const PairList& pairs
     return {boundary(t), boundary(t + 1)};
 }
 
+// Marks the particles of [own_begin, own_end) that a pair of an earlier row reaches (the
+// first pair where a particle is j, in the transpose, lies before the rows' first pair).
+void mark_incoming(const PairList& pairs, std::size_t own_begin, std::size_t own_end,
+                   std::vector<std::uint8_t>& incoming) {
+    const auto first_own_pair = pairs.row_start[own_begin];
+    for (std::size_t m = own_begin; m < own_end; ++m) {
+        const auto q = static_cast<std::size_t>(pairs.col_start[m]);
+        incoming[m] = q < static_cast<std::size_t>(pairs.col_start[m + 1]) &&
+                              pairs.col_pair[q] < first_own_pair
+                          ? 1
+                          : 0;
+    }
+}
+
 // The compact kernel on several threads. Pairs are stored under their smaller index, so the
 // contacts of a thread's rows reach only its own particles and those of later threads. Each
-// thread computes its blocks (pass 1, 2a, and 2b's sums and springs), then, after a barrier,
-// adds to its own particles first the earlier threads' contacts that reach them (their
-// `outgoing` lists, in thread and contact order), then its own contacts in contact order:
-// every particle sums the same terms in the same order as the one-thread scatter, and nothing
-// is stored per pair or gathered over the untouched pairs.
+// thread computes its blocks (pass 1, 2a, 2b) and adds each contact at once to those of its
+// particles that no earlier thread's pair reaches (all of them on the first thread): they get
+// every term from its own rows, in contact order. After a barrier it adds to its incoming
+// particles first the earlier threads' contacts that reach them (their `outgoing` lists, in
+// thread and contact order), then its own contacts that touch them (`deferred`, in contact
+// order). So every particle sums the same terms in the same order as the one-thread scatter,
+// and nothing is stored per pair or gathered over the untouched pairs.
 template <bool kFriction>
 void owner_scatter_forces(const ContactParams& params, const Mat3& L, const ImageShifts& shifts,
                           const PairList& pairs, std::vector<TangentialSpring>& springs,
@@ -429,29 +458,44 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
     const std::size_t block_count = scratch.block_sums.size();
     const int threads = team_threads();
     scratch.outgoing.resize(static_cast<std::size_t>(threads));
+    scratch.deferred.resize(static_cast<std::size_t>(threads));
+    // The flags depend only on the list and the split: made again when either changes.
+    const bool flags_valid = pairs.generation != 0 &&
+                             pairs.generation == scratch.incoming_generation &&
+                             scratch.incoming_threads == threads && scratch.incoming.size() == n;
+    scratch.incoming.resize(n);
+    int used_threads = threads;
     run_team(threads, [&](int t, int thread_count) {
         const auto [block_begin, block_end] =
             balanced_block_range(pairs, n, block_count, t, thread_count);
         const std::size_t own_begin = std::min(n, static_cast<std::size_t>(block_begin) * kRowBlock);
         const std::size_t own_end = std::min(n, static_cast<std::size_t>(block_end) * kRowBlock);
+        if (t == 0)
+            used_threads = thread_count;
+        // A thread reads and writes only its own particles' flags.
+        if (!flags_valid || thread_count != threads)
+            mark_incoming(pairs, own_begin, own_end, scratch.incoming);
+        const std::uint8_t* const incoming = scratch.incoming.data();
         for (std::size_t i = own_begin; i < own_end; ++i) {
             pt.force[i].setZero();
             pt.torque[i].setZero();
         }
         auto& outgoing = scratch.outgoing[static_cast<std::size_t>(t)];
+        auto& deferred = scratch.deferred[static_cast<std::size_t>(t)];
         outgoing.clear();
+        deferred.clear();
         for (std::int64_t b = block_begin; b < block_end; ++b) {
             const auto begin = static_cast<std::size_t>(b) * kRowBlock;
             auto& sums = scratch.block_sums[static_cast<std::size_t>(b)];
             const std::size_t end = std::min(n, begin + kRowBlock);
             if (scratch.potential_energy)
-                pair_forces_for_rows_compact<kFriction, Pass2b::deferred, true>(
+                pair_forces_for_rows_compact<kFriction, Pass2b::owned, true>(
                     params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin, end, sums,
-                    own_end, &outgoing);
+                    own_end, &outgoing, &deferred, incoming);
             else
-                pair_forces_for_rows_compact<kFriction, Pass2b::deferred, false>(
+                pair_forces_for_rows_compact<kFriction, Pass2b::owned, false>(
                     params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin, end, sums,
-                    own_end, &outgoing);
+                    own_end, &outgoing, &deferred, incoming);
         }
         team_barrier();
         const std::int32_t* const touch_pair = scratch.touch_pair.data();
@@ -463,22 +507,21 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
                 if (j >= own_begin && j < own_end)
                     add_contact_to_j<kFriction>(scratch, static_cast<std::size_t>(k), j, pt);
             }
-        for (std::int64_t b = block_begin; b < block_end; ++b) {
-            const auto k_begin = static_cast<std::size_t>(
-                pairs.row_start[static_cast<std::size_t>(b) * kRowBlock]);
-            const auto k_end =
-                static_cast<std::size_t>(scratch.block_contact_end[static_cast<std::size_t>(b)]);
-            for (std::size_t k = k_begin; k < k_end; ++k) {
-                add_contact_to_i<kFriction>(scratch, k, static_cast<std::size_t>(touch_row[k]), pt);
-                const auto j = static_cast<std::size_t>(pair_j[touch_pair[k]]);
-                if (j < own_end)
-                    add_contact_to_j<kFriction>(scratch, k, j, pt);
-            }
+        for (const std::int32_t k : deferred) {
+            const auto kk = static_cast<std::size_t>(k);
+            const auto i = static_cast<std::size_t>(touch_row[kk]);
+            if (incoming[i])
+                add_contact_to_i<kFriction>(scratch, kk, i, pt);
+            const auto j = static_cast<std::size_t>(pair_j[touch_pair[kk]]);
+            if (j < own_end && incoming[j])
+                add_contact_to_j<kFriction>(scratch, kk, j, pt);
         }
         if (drag != 0.0)
             for (std::size_t i = own_begin; i < own_end; ++i)
                 pt.force[i] -= drag * pt.u[i];
     });
+    scratch.incoming_generation = pairs.generation;
+    scratch.incoming_threads = used_threads;
 }
 
 } // namespace

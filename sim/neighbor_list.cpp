@@ -20,6 +20,11 @@ std::int64_t PairList::find(std::int32_t i, std::int32_t j_wanted) const {
     return -1;
 }
 
+std::uint64_t next_pair_list_generation() {
+    static std::atomic<std::uint64_t> last{0};
+    return last.fetch_add(1, std::memory_order_relaxed) + 1;
+}
+
 ImageShifts::ImageShifts(const Mat3& h) {
     for (int c = 0; c < kImageCount; ++c)
         shift[c] = h * image_of_code(c).cast<double>();
@@ -192,6 +197,7 @@ void NeighborList::build(const std::vector<Vec3>& s, const std::vector<double>& 
     }
 
     fill_columns(pairs_, n);
+    pairs_.generation = next_pair_list_generation();
 
     s_at_build_ = s;
     h_at_build_ = h;
@@ -249,6 +255,7 @@ void NeighborList::filter_inner(const std::vector<Vec3>& s, const std::vector<do
     inner_.image.resize(k);
     inner_to_full_.resize(k);
     fill_columns(inner_, n);
+    inner_.generation = next_pair_list_generation();
     s_at_inner_ = s;
     h_at_inner_ = h;
     h_inv_at_inner_ = cell.h_inv();

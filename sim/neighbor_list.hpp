@@ -25,12 +25,19 @@ struct PairList {
     std::vector<std::uint8_t> image;
     std::vector<std::int32_t> col_start;
     std::vector<std::int32_t> col_pair;
+    // Names this content: NeighborList sets it from a process-wide counter each time it writes
+    // the list; 0 for a list made elsewhere. A cache keyed by it (the force loop's owned-scatter flags)
+    // is remade when it changes, and on every call when it is 0.
+    std::uint64_t generation = 0;
 
     std::size_t size() const { return j.size(); }
     std::size_t particle_count() const { return row_start.empty() ? 0 : row_start.size() - 1; }
     // Index of pair (i, j) with i < j, or -1 when it is not listed.
     std::int64_t find(std::int32_t i, std::int32_t j_wanted) const;
 };
+
+// A generation no list has had before in this process (never 0).
+std::uint64_t next_pair_list_generation();
 
 // The 27 image shifts h n for the current cell, indexed by image code.
 struct ImageShifts {

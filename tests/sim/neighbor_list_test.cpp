@@ -165,3 +165,27 @@ TEST(NeighborList, CellNarrowerThanTwiceTheRangeIsAConfigError) {
                   std::string::npos);
     }
 }
+
+// Every write of a list gives it a generation no list had before (the force loop's cached
+// per-thread flags are remade on a new one), and a copy keeps it (the same content).
+TEST(NeighborList, EachBuildAndFilteringGivesANewGeneration) {
+    auto gas = flowarrest::testing::make_gas(400, 0.3, 25, 0.0);
+    const Cell cell(gas.cell.h());
+    NeighborList list(0.3, 0.05);
+    const auto s = wrapped(gas.particles.s);
+    EXPECT_EQ(list.pairs().generation, 0u); // nothing written yet
+    list.build(s, gas.particles.radius, cell);
+    const std::uint64_t full = list.pairs().generation, inner = list.force_pairs().generation;
+    EXPECT_NE(full, 0u);
+    EXPECT_NE(inner, 0u);
+    EXPECT_NE(full, inner);
+    list.filter_inner(s, gas.particles.radius, cell); // the same pairs, written again
+    EXPECT_EQ(list.pairs().generation, full);
+    EXPECT_GT(list.force_pairs().generation, inner);
+    list.build(s, gas.particles.radius, cell);
+    EXPECT_GT(list.pairs().generation, full);
+    EXPECT_GT(list.force_pairs().generation, list.pairs().generation); // filtered after the build
+    const PairList copy = list.pairs();
+    EXPECT_EQ(copy.generation, list.pairs().generation);
+    EXPECT_EQ(PairList{}.generation, 0u);
+}
