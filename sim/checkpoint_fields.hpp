@@ -36,6 +36,8 @@ void visit_checkpoint_fields(Checkpoint& cp, Visitor&& visit) {
     visit("pair_image", nb.pairs.image, a);
     visit("col_start", nb.pairs.col_start, a);
     visit("col_pair", nb.pairs.col_pair, a);
+    // Not nb.pairs.generation: it names a list within one process (NeighborList::restore
+    // gives the restored list a new one), so it is not state.
     visit("s_at_build", nb.s_at_build, a);
     visit("h_at_build", nb.h_at_build, a);
     visit("h_inv_at_build", nb.h_inv_at_build, a);

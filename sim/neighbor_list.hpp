@@ -113,6 +113,7 @@ class NeighborList {
     // (the forces do not depend on when the inner list was filtered).
     void restore(const NeighborState& st) {
         pairs_ = st.pairs;
+        pairs_.generation = next_pair_list_generation(); // a file's list has none
         s_at_build_ = st.s_at_build;
         h_at_build_ = st.h_at_build;
         h_inv_at_build_ = st.h_inv_at_build;

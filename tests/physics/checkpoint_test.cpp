@@ -428,10 +428,10 @@ TEST(Checkpoint, EveryStateFieldRoundTripsThroughTheRunFile) {
     EXPECT_EQ(back.config.seed, c.seed);
 
     EXPECT_EQ(sizeof(Particles), 240u) << "Particles changed: add the field to checkpoint_fields";
-    EXPECT_EQ(sizeof(NeighborState), 296u) << "NeighborState changed: see checkpoint_fields";
+    EXPECT_EQ(sizeof(NeighborState), 304u) << "NeighborState changed: see checkpoint_fields";
     EXPECT_EQ(sizeof(ForceSums), 112u) << "ForceSums changed: see checkpoint_fields";
-    EXPECT_EQ(sizeof(SimulationState), 872u) << "SimulationState changed: see checkpoint_fields";
+    EXPECT_EQ(sizeof(SimulationState), 880u) << "SimulationState changed: see checkpoint_fields";
     EXPECT_EQ(sizeof(ArrestDetector::State), 32u) << "detector changed: see checkpoint_fields";
     EXPECT_EQ(sizeof(RunProgress), 144u) << "RunProgress changed: see checkpoint_fields";
-    EXPECT_EQ(sizeof(RunCheckpoint), 1136u) << "RunCheckpoint changed: see checkpoint_fields";
+    EXPECT_EQ(sizeof(RunCheckpoint), 1144u) << "RunCheckpoint changed: see checkpoint_fields";
 }

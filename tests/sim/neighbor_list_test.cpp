@@ -166,7 +166,7 @@ TEST(NeighborList, CellNarrowerThanTwiceTheRangeIsAConfigError) {
     }
 }
 
-// Every write of a list gives it a generation no list had before (the force loop's cached
+// Every write of a list (build, filtering, restore) gives it a generation no list had before (the force loop's cached
 // per-thread flags are remade on a new one), and a copy keeps it (the same content).
 TEST(NeighborList, EachBuildAndFilteringGivesANewGeneration) {
     auto gas = flowarrest::testing::make_gas(400, 0.3, 25, 0.0);
@@ -188,4 +188,11 @@ TEST(NeighborList, EachBuildAndFilteringGivesANewGeneration) {
     const PairList copy = list.pairs();
     EXPECT_EQ(copy.generation, list.pairs().generation);
     EXPECT_EQ(PairList{}.generation, 0u);
+    // A restored list (from a checkpoint file it has none) gets a new one.
+    NeighborState saved = list.state();
+    saved.pairs.generation = 0;
+    NeighborList restored(0.3, 0.05);
+    restored.restore(saved);
+    EXPECT_NE(restored.pairs().generation, 0u);
+    EXPECT_GT(restored.pairs().generation, list.force_pairs().generation);
 }
