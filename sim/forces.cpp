@@ -348,7 +348,6 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
         }
     }
     block_sums = sums;
-    scratch.block_contact_end[row_begin / kRowBlock] = static_cast<std::int64_t>(k_end);
 }
 
 // Adds contact k's force and torque to particle i (its row) or j, with the expressions of
@@ -555,7 +554,6 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
             scratch.touch_spring.resize(3 * n_pairs);
     }
 
-    scratch.block_contact_end.resize(block_count);
     if (parallel && scratch.kernel == ForceKernel::compact) {
         if (friction)
             owner_scatter_forces<true>(params, L, shifts, pairs, springs, dt, drag, pt, scratch);

@@ -48,12 +48,10 @@ struct ForceScratch {
     std::vector<Vec3> pair_torque_i; // torque on i from this pair
     std::vector<Vec3> pair_torque_j; // torque on j from this pair
     std::vector<ForceSums> block_sums;
-    // The compact kernel on several threads: where each block's contacts end in the contact
-    // arrays; per thread the contacts whose j belongs to a later thread's rows (`outgoing`) and
-    // those that wait for the barrier because they touch an incoming particle (`deferred`);
-    // per particle whether an earlier thread's pairs reach it (`incoming`), made once per pair
-    // list and thread count.
-    std::vector<std::int64_t> block_contact_end;
+    // The compact kernel on several threads: per thread the contacts whose j belongs to a
+    // later thread's rows (`outgoing`) and those that wait for the barrier because they touch
+    // an incoming particle (`deferred`); per particle whether an earlier thread's pairs reach
+    // it (`incoming`), made once per pair list and thread count.
     std::vector<std::vector<std::int32_t>> outgoing, deferred;
     std::vector<std::uint8_t> incoming;
     std::uint64_t incoming_generation = 0;

@@ -26,8 +26,8 @@ struct PairList {
     std::vector<std::int32_t> col_start;
     std::vector<std::int32_t> col_pair;
     // Names this content: NeighborList sets it from a process-wide counter each time it writes
-    // the list; 0 for a list made elsewhere. A cache keyed by it (the force loop's owned-scatter flags)
-    // is remade when it changes, and on every call when it is 0.
+    // the list (build, filtering, restore); 0 for a list made elsewhere. A cache keyed by it
+    // (the force loop's owned-scatter flags) is remade when it changes, and on every call at 0.
     std::uint64_t generation = 0;
 
     std::size_t size() const { return j.size(); }

@@ -166,8 +166,8 @@ TEST(NeighborList, CellNarrowerThanTwiceTheRangeIsAConfigError) {
     }
 }
 
-// Every write of a list (build, filtering, restore) gives it a generation no list had before (the force loop's cached
-// per-thread flags are remade on a new one), and a copy keeps it (the same content).
+// Every write of a list (build, filtering, restore) gives it a generation no list had before
+// (the force loop's cached per-thread flags are remade on a new one), and a copy keeps it.
 TEST(NeighborList, EachBuildAndFilteringGivesANewGeneration) {
     auto gas = flowarrest::testing::make_gas(400, 0.3, 25, 0.0);
     const Cell cell(gas.cell.h());
