@@ -143,18 +143,20 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
                                   std::vector<TangentialSpring>& springs, double dt,
                                   const Particles& pt, Particles& pt_out, ForceScratch& scratch,
                                   std::size_t row_begin, std::size_t row_end,
-                                  ForceSums& block_sums, std::size_t owner_end = 0,
-                                  std::vector<std::int32_t>* outgoing = nullptr,
-                                  std::vector<std::int32_t>* deferred = nullptr,
+                                  ForceSums& block_sums, std::size_t buffer_begin = 0,
+                                  std::size_t owner_end = 0,
+                                  std::vector<HeldContact>* outgoing = nullptr,
+                                  std::vector<HeldContact>* deferred = nullptr,
                                   const std::uint8_t* incoming = nullptr) {
     constexpr bool kScatter = kMode == Pass2b::scatter;
     const ContactParams params = params_in;
     const Mat3 L = L_in;
     const bool affine = !L.isZero(0.0);
     ForceSums sums = block_sums;
-    const auto p_begin = static_cast<std::size_t>(pairs.row_start[row_begin]);
-    // The compact list of this block lives in [p_begin, p_begin + count) of the scratch
-    // arrays, so blocks on different threads never share an entry.
+    // The compact list of this block lives in [buffer_begin, buffer_begin + count) of the
+    // scratch arrays: one block's room per thread, reused by its next block, so that the
+    // per-contact arrays stay in the core's cache instead of streaming through memory.
+    const std::size_t p_begin = buffer_begin;
     std::int32_t* const touch_pair = scratch.touch_pair.data();
     std::int32_t* const touch_row = scratch.touch_row.data();
     Vec3* const touch_r = scratch.touch_r.data();
@@ -318,10 +320,22 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
             const bool later_j = j >= owner_end;
             add_i = incoming[i] == 0;
             add_j = !later_j && incoming[j] == 0;
-            if (later_j)
-                outgoing->push_back(static_cast<std::int32_t>(k));
-            if (!add_i || (!later_j && !add_j))
-                deferred->push_back(static_cast<std::int32_t>(k));
+            const bool defer = !add_i || (!later_j && !add_j);
+            if (later_j || defer) {
+                HeldContact held{static_cast<std::int32_t>(i), static_cast<std::int32_t>(j),
+                                 {out_f[3 * k], out_f[3 * k + 1], out_f[3 * k + 2]},
+                                 {0.0, 0.0, 0.0}, 0.0, 0.0};
+                if constexpr (kFriction) {
+                    for (std::size_t c = 0; c < 3; ++c)
+                        held.n_cross_ft[c] = out_t[3 * k + c];
+                    held.arm_i = out_arm[2 * k];
+                    held.arm_j = out_arm[2 * k + 1];
+                }
+                if (later_j)
+                    outgoing->push_back(held);
+                if (defer)
+                    deferred->push_back(held);
+            }
         }
         if constexpr (kFriction) {
             const Vec3 n_cross_ft(out_t[3 * k], out_t[3 * k + 1], out_t[3 * k + 2]);
@@ -350,27 +364,25 @@ void pair_forces_for_rows_compact(const ContactParams& params_in, const Mat3& L_
     block_sums = sums;
 }
 
-// Adds contact k's force and torque to particle i (its row) or j, with the expressions of
-// pass 2b's scatter, so that the owners' scatter gives the one-thread bits.
+// Adds a held contact's force and torque to particle i (its row) or j, with the expressions
+// of pass 2b's scatter, so that the owners' scatter gives the one-thread bits.
 template <bool kFriction>
-[[gnu::always_inline]] inline void add_contact_to_i(const ForceScratch& s, std::size_t k,
-                                                     std::size_t i, Particles& pt) {
+[[gnu::always_inline]] inline void add_contact_to_i(const HeldContact& c, Particles& pt) {
+    const auto i = static_cast<std::size_t>(c.i);
     if constexpr (kFriction) {
-        const Vec3 n_cross_ft(s.touch_torque[3 * k], s.touch_torque[3 * k + 1],
-                              s.touch_torque[3 * k + 2]);
-        pt.torque[i] -= s.touch_arm[2 * k] * n_cross_ft;
+        const Vec3 n_cross_ft(c.n_cross_ft[0], c.n_cross_ft[1], c.n_cross_ft[2]);
+        pt.torque[i] -= c.arm_i * n_cross_ft;
     }
-    pt.force[i] += Vec3(s.touch_force[3 * k], s.touch_force[3 * k + 1], s.touch_force[3 * k + 2]);
+    pt.force[i] += Vec3(c.force[0], c.force[1], c.force[2]);
 }
 template <bool kFriction>
-[[gnu::always_inline]] inline void add_contact_to_j(const ForceScratch& s, std::size_t k,
-                                                     std::size_t j, Particles& pt) {
+[[gnu::always_inline]] inline void add_contact_to_j(const HeldContact& c, Particles& pt) {
+    const auto j = static_cast<std::size_t>(c.j);
     if constexpr (kFriction) {
-        const Vec3 n_cross_ft(s.touch_torque[3 * k], s.touch_torque[3 * k + 1],
-                              s.touch_torque[3 * k + 2]);
-        pt.torque[j] -= s.touch_arm[2 * k + 1] * n_cross_ft;
+        const Vec3 n_cross_ft(c.n_cross_ft[0], c.n_cross_ft[1], c.n_cross_ft[2]);
+        pt.torque[j] -= c.arm_j * n_cross_ft;
     }
-    pt.force[j] -= Vec3(s.touch_force[3 * k], s.touch_force[3 * k + 1], s.touch_force[3 * k + 2]);
+    pt.force[j] -= Vec3(c.force[0], c.force[1], c.force[2]);
 }
 
 template <bool kFriction, bool kScatter>
@@ -452,7 +464,8 @@ void mark_incoming(const PairList& pairs, std::size_t own_begin, std::size_t own
 template <bool kFriction>
 void owner_scatter_forces(const ContactParams& params, const Mat3& L, const ImageShifts& shifts,
                           const PairList& pairs, std::vector<TangentialSpring>& springs,
-                          double dt, double drag, Particles& pt, ForceScratch& scratch) {
+                          double dt, double drag, Particles& pt, ForceScratch& scratch,
+                          std::size_t buffer_room) {
     const std::size_t n = pt.size();
     const std::size_t block_count = scratch.block_sums.size();
     const int threads = team_threads();
@@ -479,6 +492,7 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
             pt.force[i].setZero();
             pt.torque[i].setZero();
         }
+        const std::size_t buffer_begin = static_cast<std::size_t>(t) * buffer_room;
         auto& outgoing = scratch.outgoing[static_cast<std::size_t>(t)];
         auto& deferred = scratch.deferred[static_cast<std::size_t>(t)];
         outgoing.clear();
@@ -490,30 +504,25 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
             if (scratch.potential_energy)
                 pair_forces_for_rows_compact<kFriction, Pass2b::owned, true>(
                     params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin, end, sums,
-                    own_end, &outgoing, &deferred, incoming);
+                    buffer_begin, own_end, &outgoing, &deferred, incoming);
             else
                 pair_forces_for_rows_compact<kFriction, Pass2b::owned, false>(
                     params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin, end, sums,
-                    own_end, &outgoing, &deferred, incoming);
+                    buffer_begin, own_end, &outgoing, &deferred, incoming);
         }
         team_barrier();
-        const std::int32_t* const touch_pair = scratch.touch_pair.data();
-        const std::int32_t* const touch_row = scratch.touch_row.data();
-        const std::int32_t* const pair_j = pairs.j.data();
         for (int earlier = 0; earlier < t; ++earlier)
-            for (const std::int32_t k : scratch.outgoing[static_cast<std::size_t>(earlier)]) {
-                const auto j = static_cast<std::size_t>(pair_j[touch_pair[k]]);
+            for (const HeldContact& c : scratch.outgoing[static_cast<std::size_t>(earlier)]) {
+                const auto j = static_cast<std::size_t>(c.j);
                 if (j >= own_begin && j < own_end)
-                    add_contact_to_j<kFriction>(scratch, static_cast<std::size_t>(k), j, pt);
+                    add_contact_to_j<kFriction>(c, pt);
             }
-        for (const std::int32_t k : deferred) {
-            const auto kk = static_cast<std::size_t>(k);
-            const auto i = static_cast<std::size_t>(touch_row[kk]);
-            if (incoming[i])
-                add_contact_to_i<kFriction>(scratch, kk, i, pt);
-            const auto j = static_cast<std::size_t>(pair_j[touch_pair[kk]]);
+        for (const HeldContact& c : deferred) {
+            if (incoming[c.i])
+                add_contact_to_i<kFriction>(c, pt);
+            const auto j = static_cast<std::size_t>(c.j);
             if (j < own_end && incoming[j])
-                add_contact_to_j<kFriction>(scratch, kk, j, pt);
+                add_contact_to_j<kFriction>(c, pt);
         }
         if (drag != 0.0)
             for (std::size_t i = own_begin; i < own_end; ++i)
@@ -539,26 +548,38 @@ ForceSums compute_forces(const ContactParams& params, const Cell& cell, const Pa
     const Mat3& L = cell.velocity_gradient();
     const bool parallel =
         static_cast<std::int64_t>(n) >= kMinParallelItems && team_threads() > 1;
+    // The compact kernel's room per thread: the most listed pairs of one block, rounded up to
+    // whole cache lines of doubles so that two threads' rooms share no line.
+    std::size_t buffer_room = 0;
     if (scratch.kernel == ForceKernel::compact) {
-        scratch.touch_pair.resize(n_pairs);
-        scratch.touch_row.resize(n_pairs);
-        scratch.touch_r.resize(n_pairs);
-        scratch.touch_r_sq.resize(n_pairs);
-        scratch.touch_force.resize(3 * n_pairs);
-        scratch.touch_torque.resize(3 * n_pairs);
-        scratch.touch_arm.resize(2 * n_pairs);
-        scratch.touch_energy.resize(n_pairs);
-        scratch.touch_ratio.resize(n_pairs);
-        scratch.touch_sliding.resize(n_pairs);
+        for (std::size_t b = 0; b < block_count; ++b)
+            buffer_room = std::max(
+                buffer_room,
+                static_cast<std::size_t>(pairs.row_start[std::min(n, (b + 1) * kRowBlock)] -
+                                         pairs.row_start[b * kRowBlock]));
+        buffer_room = (buffer_room + 7) / 8 * 8;
+        const std::size_t room = buffer_room * static_cast<std::size_t>(parallel ? team_threads() : 1);
+        scratch.touch_pair.resize(room);
+        scratch.touch_row.resize(room);
+        scratch.touch_r.resize(room);
+        scratch.touch_r_sq.resize(room);
+        scratch.touch_force.resize(3 * room);
+        scratch.touch_torque.resize(3 * room);
+        scratch.touch_arm.resize(2 * room);
+        scratch.touch_energy.resize(room);
+        scratch.touch_ratio.resize(room);
+        scratch.touch_sliding.resize(room);
         if (friction)
-            scratch.touch_spring.resize(3 * n_pairs);
+            scratch.touch_spring.resize(3 * room);
     }
 
     if (parallel && scratch.kernel == ForceKernel::compact) {
         if (friction)
-            owner_scatter_forces<true>(params, L, shifts, pairs, springs, dt, drag, pt, scratch);
+            owner_scatter_forces<true>(params, L, shifts, pairs, springs, dt, drag, pt, scratch,
+                                       buffer_room);
         else
-            owner_scatter_forces<false>(params, L, shifts, pairs, springs, dt, drag, pt, scratch);
+            owner_scatter_forces<false>(params, L, shifts, pairs, springs, dt, drag, pt, scratch,
+                                        buffer_room);
     } else if (!parallel) {
         for (std::size_t i = 0; i < n; ++i) {
             pt.force[i].setZero();

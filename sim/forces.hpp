@@ -30,6 +30,15 @@ struct ForceSums {
 // (the kernel before issue 11, kept as the tests' reference). Both give the same bits.
 enum class ForceKernel { compact, reference };
 
+// A contact whose force waits for the barrier of the several-thread scatter: its particles
+// and what pass 2b adds to them (n x F_t and the arms: zero without friction).
+struct HeldContact {
+    std::int32_t i, j;
+    double force[3];
+    double n_cross_ft[3];
+    double arm_i, arm_j;
+};
+
 // Per-pair results and per-block sums, kept between calls to avoid reallocation.
 struct ForceScratch {
     ForceKernel kernel = ForceKernel::compact;
@@ -52,7 +61,7 @@ struct ForceScratch {
     // later thread's rows (`outgoing`) and those that wait for the barrier because they touch
     // an incoming particle (`deferred`); per particle whether an earlier thread's pairs reach
     // it (`incoming`), made once per pair list and thread count.
-    std::vector<std::vector<std::int32_t>> outgoing, deferred;
+    std::vector<std::vector<HeldContact>> outgoing, deferred;
     std::vector<std::uint8_t> incoming;
     std::uint64_t incoming_generation = 0;
     int incoming_threads = 0;
