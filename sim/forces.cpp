@@ -452,6 +452,27 @@ void mark_incoming(const PairList& pairs, std::size_t own_begin, std::size_t own
     }
 }
 
+// Marks the blocks [block_begin, block_end) of a thread whose contacts touch none of its
+// incoming particles and no later thread's: they take the one-thread scatter as they are.
+void mark_plain_blocks(const PairList& pairs, std::size_t n, std::int64_t block_begin,
+                       std::int64_t block_end, std::size_t own_end,
+                       const std::vector<std::uint8_t>& incoming,
+                       std::vector<std::uint8_t>& plain) {
+    for (std::int64_t b = block_begin; b < block_end; ++b) {
+        const std::size_t begin = static_cast<std::size_t>(b) * kRowBlock;
+        const std::size_t end = std::min(n, begin + kRowBlock);
+        bool is_plain = true;
+        for (std::size_t i = begin; i < end && is_plain; ++i) {
+            is_plain = incoming[i] == 0;
+            for (auto p = pairs.row_start[i]; p < pairs.row_start[i + 1] && is_plain; ++p) {
+                const auto j = static_cast<std::size_t>(pairs.j[static_cast<std::size_t>(p)]);
+                is_plain = j < own_end && incoming[j] == 0;
+            }
+        }
+        plain[static_cast<std::size_t>(b)] = is_plain ? 1 : 0;
+    }
+}
+
 // The compact kernel on several threads. Pairs are stored under their smaller index, so the
 // contacts of a thread's rows reach only its own particles and those of later threads. Each
 // thread computes its blocks (pass 1, 2a, 2b) and adds each contact at once to those of its
@@ -476,6 +497,7 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
                              pairs.generation == scratch.incoming_generation &&
                              scratch.incoming_threads == threads && scratch.incoming.size() == n;
     scratch.incoming.resize(n);
+    scratch.plain_block.resize(block_count);
     int used_threads = threads;
     run_team(threads, [&](int t, int thread_count) {
         const auto [block_begin, block_end] =
@@ -485,8 +507,11 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
         if (t == 0)
             used_threads = thread_count;
         // A thread reads and writes only its own particles' flags.
-        if (!flags_valid || thread_count != threads)
+        if (!flags_valid || thread_count != threads) {
             mark_incoming(pairs, own_begin, own_end, scratch.incoming);
+            mark_plain_blocks(pairs, n, block_begin, block_end, own_end, scratch.incoming,
+                              scratch.plain_block);
+        }
         const std::uint8_t* const incoming = scratch.incoming.data();
         for (std::size_t i = own_begin; i < own_end; ++i) {
             pt.force[i].setZero();
@@ -501,7 +526,16 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
             const auto begin = static_cast<std::size_t>(b) * kRowBlock;
             auto& sums = scratch.block_sums[static_cast<std::size_t>(b)];
             const std::size_t end = std::min(n, begin + kRowBlock);
-            if (scratch.potential_energy)
+            if (scratch.plain_block[static_cast<std::size_t>(b)] != 0) {
+                if (scratch.potential_energy)
+                    pair_forces_for_rows_compact<kFriction, Pass2b::scatter, true>(
+                        params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin, end, sums,
+                        buffer_begin);
+                else
+                    pair_forces_for_rows_compact<kFriction, Pass2b::scatter, false>(
+                        params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin, end, sums,
+                        buffer_begin);
+            } else if (scratch.potential_energy)
                 pair_forces_for_rows_compact<kFriction, Pass2b::owned, true>(
                     params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin, end, sums,
                     buffer_begin, own_end, &outgoing, &deferred, incoming);

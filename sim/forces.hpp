@@ -63,6 +63,7 @@ struct ForceScratch {
     // it (`incoming`), made once per pair list and thread count.
     std::vector<std::vector<HeldContact>> outgoing, deferred;
     std::vector<std::uint8_t> incoming;
+    std::vector<std::uint8_t> plain_block; // a block whose contacts reach only non-incoming own particles
     std::uint64_t incoming_generation = 0;
     int incoming_threads = 0;
 };
