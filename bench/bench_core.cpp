@@ -5,6 +5,7 @@
 //
 //   bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] [--seed SEED]
 //              [--driver prescribed|stress] [--kernel compact|reference] [--inner-skin S]
+//              [--balance time|pairs]
 #include "bench/bench_cli.hpp"
 #include "bench/standard_scene.hpp"
 
@@ -40,6 +41,7 @@ struct Options {
     std::string driver = "prescribed"; // or "stress": Parrinello-Rahman at the measured stress
     std::string kernel = "compact";    // or "reference" (the one-pass kernel, same bits)
     std::optional<double> inner_skin;  // unset: the library's default (SimulationParams)
+    std::string balance = "time";      // or "pairs": the threads' split by listed pairs only
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -52,7 +54,7 @@ Options parse(int argc, char** argv) {
         argc, argv, "bench_core",
         "bench_core [--n N] [--mu-s MU] [--threads T] [--steps S] [--repeat R] "
         "[--seed SEED] [--driver prescribed|stress] [--kernel compact|reference] "
-        "[--inner-skin S]",
+        "[--inner-skin S] [--balance time|pairs]",
         [&](const std::string& arg, const std::function<std::string()>& value) {
             if (arg == "--n")
                 o.n = std::stol(value());
@@ -72,6 +74,8 @@ Options parse(int argc, char** argv) {
                 o.kernel = value();
             else if (arg == "--inner-skin")
                 o.inner_skin = std::stod(value());
+            else if (arg == "--balance")
+                o.balance = value();
             else
                 return false;
             return true;
@@ -88,6 +92,8 @@ Options parse(int argc, char** argv) {
         usage_error("--driver must be prescribed or stress (got " + o.driver + ")");
     if (o.kernel != "compact" && o.kernel != "reference")
         usage_error("--kernel must be compact or reference (got " + o.kernel + ")");
+    if (o.balance != "time" && o.balance != "pairs")
+        usage_error("--balance must be time or pairs (got " + o.balance + ")");
     if (o.inner_skin && !(*o.inner_skin >= 0.0))
         usage_error("--inner-skin must be >= 0 (0 or >= the scene's skin 0.2: one list; got " +
                     std::to_string(*o.inner_skin) + ")");
@@ -108,6 +114,7 @@ int main(int argc, char** argv) {
             o.kernel == "compact" ? ForceKernel::compact : ForceKernel::reference, 1e-3,
             o.inner_skin);
         Simulation& sim = *scene;
+        sim.set_balance_by_time(o.balance == "time");
         sim.run(1000);
         if (o.driver == "stress") {
             // The cost of stress control: the same sheared state, now driven by the

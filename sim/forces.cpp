@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -422,13 +423,19 @@ void add_block(ForceSums& total, const ForceSums& block) {
     }
 }
 
-// Blocks [begin, end) of thread t of nt: contiguous, with about n_pairs / nt listed pairs each.
+// Blocks [begin, end) of thread t of nt: contiguous, with about n_pairs / nt listed pairs each,
+// or the fractions bounds[t] to bounds[t + 1] of them when bounds has nt + 1 entries.
 std::pair<std::int64_t, std::int64_t> balanced_block_range(const PairList& pairs, std::size_t n,
-                                                           std::size_t block_count, int t, int nt) {
+                                                           std::size_t block_count, int t, int nt,
+                                                           const std::vector<double>* bounds =
+                                                               nullptr) {
+    const bool use_bounds = bounds && bounds->size() == static_cast<std::size_t>(nt) + 1;
     const auto boundary = [&](int k) -> std::int64_t {
         if (k >= nt)
             return static_cast<std::int64_t>(block_count);
-        const double target = static_cast<double>(pairs.size()) * k / nt;
+        const double share =
+            use_bounds ? (*bounds)[static_cast<std::size_t>(k)] : static_cast<double>(k) / nt;
+        const double target = static_cast<double>(pairs.size()) * share;
         std::size_t b = 0;
         while (b < block_count &&
                static_cast<double>(pairs.row_start[std::min(n, b * kRowBlock)]) < target)
@@ -473,6 +480,53 @@ void mark_plain_blocks(const PairList& pairs, std::size_t n, std::int64_t block_
     }
 }
 
+// Moves the shares of the split halfway toward those that would have equalised the threads'
+// busy times (each thread's pairs per second, measured since the last move), and starts a
+// new measurement. No move without a measurement of every thread.
+void rebalance_split(ForceScratch& scratch, int threads) {
+    const auto nt = static_cast<std::size_t>(threads);
+    const bool measured = scratch.busy_seconds.size() == nt && scratch.busy_pairs.size() == nt &&
+                          scratch.split_bounds.size() == nt + 1;
+    if (measured) {
+        std::vector<double> rate(nt);
+        double rate_sum = 0.0;
+        bool usable = true;
+        for (std::size_t t = 0; t < nt; ++t) {
+            usable = usable && scratch.busy_seconds[t] > 0.0 && scratch.busy_pairs[t] > 0;
+            rate[t] = usable ? static_cast<double>(scratch.busy_pairs[t]) / scratch.busy_seconds[t]
+                             : 0.0;
+            rate_sum += rate[t];
+        }
+        if (usable && rate_sum > 0.0) {
+            std::vector<double> bounds(nt + 1, 0.0);
+            for (std::size_t t = 0; t < nt; ++t) {
+                const double share = scratch.split_bounds[t + 1] - scratch.split_bounds[t];
+                // No thread below a quarter of an equal share: one slow measurement (the
+                // host took the core away) must not starve a thread.
+                const double moved =
+                    std::max(0.25 / threads, share + 0.5 * (rate[t] / rate_sum - share));
+                bounds[t + 1] = bounds[t] + moved;
+            }
+            for (std::size_t t = 1; t < nt; ++t)
+                bounds[t] /= bounds[nt];
+            bounds[nt] = 1.0;
+            scratch.split_bounds = bounds;
+        }
+    }
+    if (scratch.split_bounds.size() != nt + 1) {
+        scratch.split_bounds.resize(nt + 1);
+        for (std::size_t t = 0; t <= nt; ++t)
+            scratch.split_bounds[t] = static_cast<double>(t) / threads;
+    }
+    scratch.busy_seconds.assign(nt, 0.0);
+    scratch.busy_pairs.assign(nt, 0);
+}
+
+double seconds_now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+}
+
 // The compact kernel on several threads. Pairs are stored under their smaller index, so the
 // contacts of a thread's rows reach only its own particles and those of later threads. Each
 // thread computes its blocks (pass 1, 2a, 2b) and adds each contact at once to those of its
@@ -495,13 +549,22 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
     // The flags depend only on the list and the split: made again when either changes.
     const bool flags_valid = pairs.generation != 0 &&
                              pairs.generation == scratch.incoming_generation &&
-                             scratch.incoming_threads == threads && scratch.incoming.size() == n;
+                             scratch.incoming_threads == threads && scratch.incoming.size() == n &&
+                             scratch.incoming_bounds == scratch.split_bounds;
     scratch.incoming.resize(n);
     scratch.plain_block.resize(block_count);
+    // The split moves only with the flags, which it decides.
+    if (!flags_valid) {
+        if (scratch.balance_by_time)
+            rebalance_split(scratch, threads);
+        else if (scratch.split_bounds.size() != static_cast<std::size_t>(threads) + 1)
+            scratch.split_bounds.clear(); // equal shares
+    }
     int used_threads = threads;
     run_team(threads, [&](int t, int thread_count) {
-        const auto [block_begin, block_end] =
-            balanced_block_range(pairs, n, block_count, t, thread_count);
+        const double started = scratch.balance_by_time ? seconds_now() : 0.0;
+        const auto [block_begin, block_end] = balanced_block_range(
+            pairs, n, block_count, t, thread_count, &scratch.split_bounds);
         const std::size_t own_begin = std::min(n, static_cast<std::size_t>(block_begin) * kRowBlock);
         const std::size_t own_end = std::min(n, static_cast<std::size_t>(block_end) * kRowBlock);
         if (t == 0)
@@ -544,7 +607,9 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
                     params, L, shifts, pairs, springs, dt, pt, pt, scratch, begin, end, sums,
                     buffer_begin, own_end, &outgoing, &deferred, incoming);
         }
+        const double computed = scratch.balance_by_time ? seconds_now() : 0.0;
         team_barrier();
+        const double released = scratch.balance_by_time ? seconds_now() : 0.0;
         for (int earlier = 0; earlier < t; ++earlier)
             for (const HeldContact& c : scratch.outgoing[static_cast<std::size_t>(earlier)]) {
                 const auto j = static_cast<std::size_t>(c.j);
@@ -561,9 +626,16 @@ void owner_scatter_forces(const ContactParams& params, const Mat3& L, const Imag
         if (drag != 0.0)
             for (std::size_t i = own_begin; i < own_end; ++i)
                 pt.force[i] -= drag * pt.u[i];
+        const auto tt = static_cast<std::size_t>(t);
+        if (scratch.balance_by_time && thread_count == threads &&
+            tt < scratch.busy_seconds.size() && tt < scratch.busy_pairs.size()) {
+            scratch.busy_seconds[tt] += (computed - started) + (seconds_now() - released);
+            scratch.busy_pairs[tt] += pairs.row_start[own_end] - pairs.row_start[own_begin];
+        }
     });
     scratch.incoming_generation = pairs.generation;
     scratch.incoming_threads = used_threads;
+    scratch.incoming_bounds = scratch.split_bounds;
 }
 
 } // namespace

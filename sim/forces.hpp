@@ -66,6 +66,17 @@ struct ForceScratch {
     std::vector<std::uint8_t> plain_block; // a block whose contacts reach only non-incoming own particles
     std::uint64_t incoming_generation = 0;
     int incoming_threads = 0;
+    // The compact kernel's split on several threads: thread t takes the row blocks holding
+    // the listed pairs from fraction split_bounds[t] to split_bounds[t + 1] (empty: equal
+    // shares). With balance_by_time, at each new pair list the shares move halfway toward
+    // those that would have equalised the threads' busy times since the last move (LAMMPS'
+    // balancing by time): on this VM the thread whose pairs reach the other core's particles
+    // ran up to 1.2x longer when the two vCPUs sat far apart. Any split gives the same bits.
+    bool balance_by_time = true;
+    std::vector<double> split_bounds;
+    std::vector<double> busy_seconds;     // per thread, since the split last moved
+    std::vector<std::int64_t> busy_pairs; // listed pairs walked per thread, same window
+    std::vector<double> incoming_bounds;  // the split the flags were made for
 };
 
 // Contact forces and torques on every particle from x, u, omega and the cell's L.

@@ -77,6 +77,13 @@ class Simulation {
     // Sum the contacts' elastic energy into force_sums().potential_energy every step (the
     // default; off, it stays 0 and the force loop is 2.7% cheaper at N = 1e4).
     void set_potential_energy(bool on) { scratch_.potential_energy = on; }
+    // Move the force loop's split between threads toward equal busy times (the default), or
+    // split by listed pairs only. The same bits either way; for benchmarks.
+    void set_balance_by_time(bool on) {
+        scratch_.balance_by_time = on;
+        if (!on)
+            scratch_.split_bounds.clear(); // equal shares (the flags follow the split)
+    }
 
     // Rebuilds the pair list now, after a lattice reduction when requested (and always when
     // the cell needs one), then recomputes forces with the current velocities.

@@ -176,3 +176,52 @@ TEST(Determinism, LeavingOutThePotentialEnergyChangesNoOtherBit) {
         EXPECT_EQ(off.potential_energy, 0.0);
     }
 }
+
+// The several-thread split moves with the threads' busy times (ForceScratch::balance_by_time),
+// so a run's split is not reproducible: its bits must not depend on it. One force call on a
+// sheared dense packing (friction: springs advanced too), on 2 and 3 threads with fixed splits
+// from very unequal to equal, against one thread: forces, torques, springs and the virial,
+// bit for bit.
+TEST(Determinism, TheForceSplitDoesNotChangeASingleBit) {
+    SimulationParams params;
+    params.contact.mu_s = 0.5;
+    auto sim = flowarrest::testing::make_dense(1500, 0.61, 58, params, 1500);
+    sim->set_driver(
+        std::make_unique<PrescribedDeformation>(PrescribedDeformation::simple_shear_xy(0.02)));
+    sim->run(300); // springs loaded
+    struct Result {
+        Particles particles;
+        std::vector<TangentialSpring> springs;
+        ForceSums sums;
+    };
+    const auto call = [&](int threads, std::vector<double> bounds) {
+        omp_set_num_threads(threads);
+        Result r{sim->particles(), sim->springs(), {}};
+        ForceScratch scratch;
+        scratch.balance_by_time = false;
+        scratch.split_bounds = std::move(bounds);
+        r.sums = compute_forces(sim->params().contact, sim->cell(), sim->pairs(), r.springs,
+                                sim->params().dt, sim->params().drag, r.particles, scratch);
+        omp_set_num_threads(omp_get_num_procs());
+        return r;
+    };
+    const Result one = call(1, {});
+    ASSERT_GT(one.sums.contacts, 1000);
+    const std::vector<std::vector<double>> splits = {
+        {0.0, 0.05, 1.0}, {0.0, 0.5, 1.0}, {0.0, 0.95, 1.0}, {0.0, 0.1, 0.2, 1.0},
+        {0.0, 0.6, 0.9, 1.0}, {}};
+    for (const auto& bounds : splits) {
+        const int threads = bounds.empty() ? 2 : static_cast<int>(bounds.size()) - 1;
+        SCOPED_TRACE("threads " + std::to_string(threads) + ", split " +
+                     (bounds.size() > 1 ? std::to_string(bounds[1]) : std::string("equal")));
+        const Result many = call(threads, bounds);
+        EXPECT_TRUE(bit_identical(one.particles.force, many.particles.force));
+        EXPECT_TRUE(bit_identical(one.particles.torque, many.particles.torque));
+        ASSERT_EQ(one.springs.size(), many.springs.size());
+        EXPECT_EQ(std::memcmp(one.springs.data(), many.springs.data(),
+                              one.springs.size() * sizeof(TangentialSpring)),
+                  0);
+        EXPECT_EQ(std::memcmp(one.sums.virial.data(), many.sums.virial.data(), sizeof(Mat3)), 0);
+        EXPECT_EQ(one.sums.contacts, many.sums.contacts);
+    }
+}
