@@ -46,6 +46,7 @@ struct ForceScratch {
     // off, it stays 0 and the kernel skips it: 2.7% of a step at N = 1e4).
     bool potential_energy = true;
     // The compact kernel's list of touching pairs: pair index, its row i, r_ij, |r_ij|^2.
+    // These and the per-contact results hold one block per thread, reused block after block.
     std::vector<std::int32_t> touch_pair, touch_row;
     std::vector<Vec3> touch_r;
     std::vector<double> touch_r_sq;
@@ -60,12 +61,15 @@ struct ForceScratch {
     // The compact kernel on several threads: per thread the contacts whose j belongs to a
     // later thread's rows (`outgoing`) and those that wait for the barrier because they touch
     // an incoming particle (`deferred`); per particle whether an earlier thread's pairs reach
-    // it (`incoming`), made once per pair list and thread count.
+    // it (`incoming`) and per block whether its contacts reach only the thread's own
+    // non-incoming particles (`plain_block`), made once per pair list, thread count and split
+    // (the three `incoming_*` fields).
     std::vector<std::vector<HeldContact>> outgoing, deferred;
     std::vector<std::uint8_t> incoming;
-    std::vector<std::uint8_t> plain_block; // a block whose contacts reach only non-incoming own particles
+    std::vector<std::uint8_t> plain_block;
     std::uint64_t incoming_generation = 0;
     int incoming_threads = 0;
+    std::vector<double> incoming_bounds;
     // The compact kernel's split on several threads: thread t takes the row blocks holding
     // the listed pairs from fraction split_bounds[t] to split_bounds[t + 1] (empty: equal
     // shares). With balance_by_time, at each new pair list the shares move halfway toward
@@ -76,7 +80,6 @@ struct ForceScratch {
     std::vector<double> split_bounds;
     std::vector<double> busy_seconds;     // per thread, since the split last moved
     std::vector<std::int64_t> busy_pairs; // listed pairs walked per thread, same window
-    std::vector<double> incoming_bounds;  // the split the flags were made for
 };
 
 // Contact forces and torques on every particle from x, u, omega and the cell's L.
